@@ -1,0 +1,67 @@
+/// \file The crushlab command line: parse, call, report. Exit status: 0 success, 1 failure while running,
+/// 2 bad input (nothing written).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/bench.hpp"
+#include "app/run_case.hpp"
+#include "core/error.hpp"
+#include "io/case_file.hpp"
+
+int main(int argc, char** argv) {
+    using namespace crushlab;
+    CLI::App app{"crushlab — discrete element modelling of rock-like breakage with bonded balls", "crushlab"};
+    app.set_version_flag("--version", std::string("crushlab ") + CRUSHLAB_VERSION);
+    app.require_subcommand(1);
+
+    std::string case_path;
+    RunOptions run_options;
+    bool quiet = false;
+    CLI::App* run = app.add_subcommand("run", "Run a case file and write its run directory");
+    run->add_option("case", case_path, "Case file (TOML)")->required();
+    run->add_option("--out", run_options.out_dir, "Run directory to write (created if needed)")->required();
+    run->add_option("--threads", run_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    run->add_flag("--quiet", quiet, "No progress lines");
+
+    BenchOptions bench_options;
+    CLI::App* bench = app.add_subcommand("bench", "Measure step throughput on a dense random packing (JSON on stdout)");
+    bench->add_option("--model", bench_options.model, "Contact model")->check(CLI::IsMember({"linear"}));
+    bench->add_option("--balls", bench_options.balls, "Number of balls")->check(CLI::Range(2, 10'000'000));
+    bench->add_option("--steps", bench_options.steps, "Timed steps")->check(CLI::Range(1, 100'000'000));
+    bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    bench->add_option("--seed", bench_options.seed, "Packing seed");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+
+    try {
+        if (*run) {
+            run_options.progress = !quiet;
+            const CaseConfig config = load_case(case_path);
+            run_case(config, run_options);
+        } else if (*bench) {
+            std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
+            std::cout << run_bench(bench_options).dump(2) << std::endl;
+        }
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "crushlab: error: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "crushlab: failed: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,44 @@
+#pragma once
+/// \file A progress line on stderr, at most once a second.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace crushlab {
+
+/// Formats seconds as h:mm:ss or m:ss.
+inline std::string format_duration(double s) {
+    if (!(s >= 0.0) || s > 1e7) return "--:--";
+    const long t = static_cast<long>(s + 0.5);
+    char buf[32];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    return buf;
+}
+
+class Progress {
+public:
+    explicit Progress(bool enabled) : enabled_(enabled), start_(Clock::now()), last_(start_) {}
+    /// Reports fraction done (0..1) of the stop criterion after `steps` steps; prints at most once a second.
+    void update(double fraction, unsigned long long steps, bool force = false) {
+        if (!enabled_) return;
+        const auto now = Clock::now();
+        if (!force && now - last_ < std::chrono::seconds(1)) return;
+        last_ = now;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double rate = elapsed > 0 ? static_cast<double>(steps) / elapsed : 0.0;
+        const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
+        std::fprintf(stderr, "  %5.1f %%  step %llu  %.3g steps/s  elapsed %s  ETA %s\n", 100.0 * fraction, steps,
+                     rate, format_duration(elapsed).c_str(), format_duration(eta).c_str());
+    }
+    double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    bool enabled_;
+    Clock::time_point start_, last_;
+};
+
+}  // namespace crushlab

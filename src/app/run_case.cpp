@@ -1,0 +1,172 @@
+#include "app/run_case.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "app/progress.hpp"
+#include "core/parallel.hpp"
+#include "io/case_build.hpp"
+#include "io/csv_writer.hpp"
+#include "io/run_directory.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace crushlab {
+namespace {
+
+/// Resolves the case's history items to columns and to a function that samples them.
+class History {
+public:
+    History(const CaseConfig& c, const Simulation& sim) {
+        for (const HistoryItem& h : c.output.history) {
+            switch (h.kind) {
+                case HistoryItem::Kind::Step: add("step", [](const Simulation& s) { return static_cast<double>(s.step_count()); }); break;
+                case HistoryItem::Kind::Time: add("time_s", [](const Simulation& s) { return s.time_s(); }); break;
+                case HistoryItem::Kind::TimeStep: add("time_step_s", [](const Simulation& s) { return const_cast<Simulation&>(s).time_step_s(); }); break;
+                case HistoryItem::Kind::KineticEnergy: add("kinetic_energy_j", [](const Simulation& s) { return s.kinetic_energy_j(); }); break;
+                case HistoryItem::Kind::ElasticEnergy: add("elastic_energy_j", [](const Simulation& s) { return s.elastic_energy_j(); }); break;
+                case HistoryItem::Kind::Contacts: add("contacts", [](const Simulation& s) { return static_cast<double>(s.touching_contacts()); }); break;
+                case HistoryItem::Kind::WallForce:
+                case HistoryItem::Kind::WallPosition: {
+                    std::size_t w = 0;
+                    while (sim.walls()[w].name != h.wall) ++w;
+                    const bool force = h.kind == HistoryItem::Kind::WallForce;
+                    if (force) add("wall_" + h.wall + "_force_n", [w](const Simulation& s) { return s.walls()[w].normal_force_n(); });
+                    for (int k = 0; k < 3; ++k) {
+                        const std::string axis(1, "xyz"[k]);
+                        if (force)
+                            add("wall_" + h.wall + "_force_" + axis + "_n", [w, k](const Simulation& s) { return s.walls()[w].force_n[k]; });
+                        else
+                            add("wall_" + h.wall + "_position_" + axis + "_m", [w, k](const Simulation& s) { return s.walls()[w].point_m[k]; });
+                    }
+                    break;
+                }
+                case HistoryItem::Kind::BallContactForce:
+                case HistoryItem::Kind::BallPosition:
+                case HistoryItem::Kind::BallVelocity: {
+                    const std::size_t i = *sim.balls().index_of(h.ball);
+                    const std::string base = "ball_" + std::to_string(h.ball) + "_";
+                    for (int k = 0; k < 3; ++k) {
+                        const std::string axis(1, "xyz"[k]);
+                        if (h.kind == HistoryItem::Kind::BallContactForce)
+                            add(base + "contact_force_" + axis + "_n", [i, k](const Simulation& s) { return s.balls().force[i][k]; });
+                        else if (h.kind == HistoryItem::Kind::BallPosition)
+                            add(base + "position_" + axis + "_m", [i, k](const Simulation& s) { return s.balls().position[i][k]; });
+                        else
+                            add(base + "velocity_" + axis + "_m_per_s", [i, k](const Simulation& s) { return s.balls().velocity[i][k]; });
+                    }
+                    break;
+                }
+            }
+        }
+    }
+    const std::vector<std::string>& columns() const { return columns_; }
+    std::vector<double> sample(const Simulation& s) const {
+        std::vector<double> v;
+        v.reserve(samplers_.size());
+        for (const auto& f : samplers_) v.push_back(f(s));
+        return v;
+    }
+
+private:
+    template <class F>
+    void add(std::string name, F f) {
+        columns_.push_back(std::move(name));
+        samplers_.emplace_back(f);
+    }
+    std::vector<std::string> columns_;
+    std::vector<std::function<double(const Simulation&)>> samplers_;
+};
+
+std::string snapshot_name(std::size_t k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "balls_%06zu.vtu", k);
+    return buf;
+}
+
+}  // namespace
+
+void run_case(const CaseConfig& c, const RunOptions& o) {
+    set_thread_count(o.threads);
+    Simulation sim = build_simulation(c);  // may throw InputError: nothing is written yet
+    const History history(c, sim);
+
+    make_run_directory(o.out_dir);
+    const std::filesystem::path dir(o.out_dir);
+    std::filesystem::create_directories(dir / "vtk");
+    // A previous summary would describe another run: remove it before this one starts.
+    std::filesystem::remove(dir / "summary.json");
+    CsvWriter csv((dir / "history.csv").string(), history.columns());
+    PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
+    std::size_t snapshots = 0;
+    auto snapshot = [&]() {
+        if (!c.output.vtk) return;
+        const std::string name = snapshot_name(snapshots++);
+        write_balls_vtu((dir / "vtk" / name).string(), sim.balls());
+        pvd.add(sim.time_s(), name);
+    };
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    Progress progress(o.progress);
+    auto fraction = [&]() {
+        return c.stop.steps ? static_cast<double>(sim.step_count()) / static_cast<double>(c.stop.steps)
+                            : sim.time_s() / c.stop.duration_s;
+    };
+    auto done = [&]() {
+        return c.stop.steps ? sim.step_count() >= c.stop.steps : sim.time_s() >= c.stop.duration_s;
+    };
+    std::fprintf(stderr, "crushlab run %s: %zu balls, %zu walls, %d threads\n", c.path.c_str(), sim.balls().size(),
+                 sim.walls().size(), thread_count());
+    snapshot();
+    csv.row(history.sample(sim));
+    while (!done()) {
+        sim.step();
+        const std::uint64_t s = sim.step_count();
+        if (s % c.output.history_every_steps == 0) csv.row(history.sample(sim));
+        if (c.output.vtk_every_steps && s % c.output.vtk_every_steps == 0) snapshot();
+        progress.update(std::min(1.0, fraction()), s);
+    }
+    if (sim.step_count() % c.output.history_every_steps != 0) csv.row(history.sample(sim));
+    if (!c.output.vtk_every_steps || sim.step_count() % c.output.vtk_every_steps != 0) snapshot();
+    csv.flush();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+    nlohmann::json j;
+    j["status"] = "complete";
+    j["crushlab_version"] = CRUSHLAB_VERSION;
+    j["case"] = c.path;
+    j["title"] = c.title;
+    j["threads"] = thread_count();
+    j["balls"] = sim.balls().size();
+    j["steps"] = sim.step_count();
+    j["time_s"] = sim.time_s();
+    j["time_step_s"] = sim.time_step_s();
+    j["kinetic_energy_j"] = sim.kinetic_energy_j();
+    j["elastic_energy_j"] = sim.elastic_energy_j();
+    j["contacts"] = sim.touching_contacts();
+    j["neighbour_rebuilds"] = sim.neighbour_rebuilds();
+    j["wall_time_s"] = wall_s;
+    j["steps_per_second"] = wall_s > 0 ? static_cast<double>(sim.step_count()) / wall_s : 0.0;
+    j["ball_steps_per_second"] = wall_s > 0 ? static_cast<double>(sim.step_count() * sim.balls().size()) / wall_s : 0.0;
+    nlohmann::json walls = nlohmann::json::object();
+    for (const Wall& w : sim.walls())
+        walls[w.name] = {{"normal_force_n", w.normal_force_n()},
+                         {"force_n", {w.force_n.x, w.force_n.y, w.force_n.z}},
+                         {"position_m", {w.point_m.x, w.point_m.y, w.point_m.z}}};
+    j["walls"] = walls;
+    j["outputs"] = {{"history", "history.csv"}, {"history_rows", csv.rows()},
+                    {"vtk_series", c.output.vtk ? "vtk/balls.pvd" : ""}, {"vtk_snapshots", snapshots}};
+    write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+
+    std::fprintf(stderr,
+                 "done: %llu steps to t = %.6g s (time step %.3g s) in %s on %d threads, %.3g ball-steps/s; "
+                 "%zu contacts touching, kinetic energy %.4g J. Results in %s (summary.json, history.csv with %zu rows, "
+                 "%zu VTK snapshots in vtk/balls.pvd).\n",
+                 static_cast<unsigned long long>(sim.step_count()), sim.time_s(), sim.time_step_s(),
+                 format_duration(wall_s).c_str(), thread_count(), j["ball_steps_per_second"].get<double>(),
+                 sim.touching_contacts(), sim.kinetic_energy_j(), o.out_dir.c_str(), csv.rows(), snapshots);
+}
+
+}  // namespace crushlab

@@ -1,0 +1,19 @@
+#pragma once
+/// \file `crushlab run`: steps a case to its stop criterion and writes the run directory.
+#include <string>
+
+#include "io/case_file.hpp"
+
+namespace crushlab {
+
+struct RunOptions {
+    std::string out_dir;     ///< run directory
+    int threads = 0;         ///< 0: all cores
+    bool progress = true;    ///< progress lines on stderr
+};
+
+/// Runs the case. Writes summary.json, history.csv, vtk/balls_*.vtu and vtk/balls.pvd in out_dir and
+/// a one-paragraph summary on stderr. Throws InputError for bad input before anything is written.
+void run_case(const CaseConfig& config, const RunOptions& options);
+
+}  // namespace crushlab

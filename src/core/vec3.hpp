@@ -1,0 +1,66 @@
+#pragma once
+/// \file Small fixed-size vector and rotation math used everywhere in crushlab.
+#include <cmath>
+
+namespace crushlab {
+
+/// A 3-vector of doubles (positions [m], velocities [m/s], forces [N], ...).
+struct Vec3 {
+    double x = 0.0, y = 0.0, z = 0.0;
+
+    constexpr double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
+    constexpr double operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
+
+    constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
+    constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+    constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+};
+
+constexpr Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
+constexpr Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
+constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+constexpr Vec3 operator*(Vec3 a, double s) { return a *= s; }
+constexpr Vec3 operator*(double s, Vec3 a) { return a *= s; }
+constexpr Vec3 operator/(const Vec3& a, double s) { return {a.x / s, a.y / s, a.z / s}; }
+constexpr bool operator==(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+constexpr double norm2(const Vec3& a) { return dot(a, a); }
+inline double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
+/// Unit vector along a; a must not be zero.
+inline Vec3 normalized(const Vec3& a) { return a / norm(a); }
+
+/// Rotates v by the angle |w| about the axis w/|w| (Rodrigues' formula, exact for any angle).
+inline Vec3 rotate_by_vector(const Vec3& v, const Vec3& w) {
+    const double angle = norm(w);
+    if (angle == 0.0) return v;
+    const Vec3 k = w / angle;
+    const double c = std::cos(angle), s = std::sin(angle);
+    return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0 - c));
+}
+
+/// Rotates v by the minimal rotation that takes unit vector from onto unit vector to
+/// (the rotation about from × to). Exact; for from == -to it is undefined and v is returned.
+inline Vec3 rotate_minimal(const Vec3& v, const Vec3& from, const Vec3& to) {
+    const Vec3 axis = cross(from, to);  // |axis| = sin(angle)
+    const double c = dot(from, to);     // cos(angle)
+    if (c <= -1.0 + 1e-15) return v;
+    // Rodrigues with k·sinθ = axis and (1 − cosθ)/sin²θ = 1/(1 + cosθ).
+    return v * c + cross(axis, v) + axis * (dot(axis, v) / (1.0 + c));
+}
+
+/// Carries a vector stored in a contact's tangent plane from one step's frame to the next:
+/// first the two bodies' mean incremental rotation mean_rotation [rad, axis·angle], then the minimal
+/// rotation taking that rotated old normal onto new_normal. Both rotations are exact, so the vector's
+/// magnitude is kept to rounding.
+inline Vec3 follow_contact_frame(const Vec3& v, const Vec3& old_normal, const Vec3& new_normal,
+                                 const Vec3& mean_rotation) {
+    const Vec3 spun = rotate_by_vector(v, mean_rotation);
+    const Vec3 spun_normal = rotate_by_vector(old_normal, mean_rotation);
+    return rotate_minimal(spun, spun_normal, new_normal);
+}
+
+}  // namespace crushlab

@@ -1,0 +1,379 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/parallel.hpp"
+#include "search/neighbour_search.hpp"
+
+namespace crushlab {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Applies local non-viscous damping to one component and returns the damped force:
+/// F_d = −α·|F|·sign(v) (flat-joint.md §7).
+inline double damped(double f, double v, double alpha) {
+    if (alpha == 0.0 || v == 0.0) return f;
+    return f - alpha * std::abs(f) * (v > 0.0 ? 1.0 : -1.0);
+}
+
+}  // namespace
+
+Simulation::Simulation(SimulationSettings settings) : settings_(settings) {}
+
+std::size_t Simulation::add_wall(const Wall& wall) {
+    walls_.push_back(wall);
+    walls_.back().start_point_m = wall.point_m;
+    stress_free_pending_.push_back(wall.stress_free_start ? 1 : 0);
+    neighbours_valid_ = false;
+    return walls_.size() - 1;
+}
+
+double Simulation::skin() const {
+    if (settings_.skin_m > 0.0) return settings_.skin_m;
+    double rmin = std::numeric_limits<double>::max();
+    for (double r : balls_.radius) rmin = std::min(rmin, r);
+    return balls_.size() ? 0.2 * rmin : 1e-3;
+}
+
+void Simulation::step() {
+    update_neighbours_if_needed();
+    const double dt = time_step_s();
+    if (std::find(stress_free_pending_.begin(), stress_free_pending_.end(), 1) != stress_free_pending_.end()) {
+        // Walls added stress-free take the overlaps present now as their contacts' reference.
+        for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+            const std::uint32_t w = wall_contacts_.wall[k];
+            if (!stress_free_pending_[w]) continue;
+            const std::uint32_t i = wall_contacts_.ball[k];
+            double gap;
+            Vec3 n;
+            if (ball_wall_gap(walls_[w], balls_.position[i], balls_.radius[i], gap, n))
+                wall_contacts_.reference_overlap[k] = std::max(0.0, -gap);
+        }
+        std::fill(stress_free_pending_.begin(), stress_free_pending_.end(), 0);
+    }
+    compute_contact_forces();
+    compute_wall_forces();
+    gather_forces();
+    integrate(dt);
+    move_walls(dt);
+    time_ += dt;
+    ++step_;
+}
+
+void Simulation::run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+}
+
+void Simulation::update_neighbours_if_needed() {
+    const auto t0 = Clock::now();
+    const double half_skin = 0.5 * skin();
+    bool rebuild = !neighbours_valid_ || reference_positions_.size() != balls_.size() ||
+                   wall_reference_points_.size() != walls_.size();
+    if (!rebuild) {
+        const std::size_t n = balls_.size();
+        double max_d2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+        for (std::size_t i = 0; i < n; ++i)
+            max_d2 = std::max(max_d2, norm2(balls_.position[i] - reference_positions_[i]));
+        rebuild = max_d2 > half_skin * half_skin;
+        for (std::size_t w = 0; w < walls_.size() && !rebuild; ++w)
+            rebuild = norm2(walls_[w].point_m - wall_reference_points_[w]) > half_skin * half_skin;
+    }
+    if (rebuild) {
+        const double s = skin();
+        contacts_.rebuild(find_ball_pairs(balls_, s), balls_.id);
+        wall_contacts_.rebuild(find_wall_pairs(balls_, walls_, s), balls_.id);
+        adjacency_.build(contacts_, balls_.size());
+        wall_adjacency_.build(wall_contacts_, balls_.size());
+        reference_positions_ = balls_.position;
+        wall_reference_points_.resize(walls_.size());
+        for (std::size_t w = 0; w < walls_.size(); ++w) wall_reference_points_[w] = walls_[w].point_m;
+        neighbours_valid_ = true;
+        ++rebuilds_;
+        if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;  // recompute with the new contacts
+    }
+    times_.neighbours += seconds_since(t0);
+}
+
+double Simulation::time_step_s() {
+    if (settings_.fixed_time_step_s > 0.0) return settings_.fixed_time_step_s;
+    if (dt_ == 0.0 || step_ - last_dt_step_ >= static_cast<std::uint64_t>(settings_.time_step_interval)) {
+        if (!neighbours_valid_) update_neighbours_if_needed();
+        dt_ = settings_.time_step_factor * critical_time_step_s();
+        last_dt_step_ = step_;
+    }
+    return dt_;
+}
+
+double Simulation::critical_time_step_s() const {
+    const std::size_t n = balls_.size();
+    if (n == 0) return 1.0;
+    const LinearParams& p = settings_.linear;
+    // Stiffness sums from the geometric overlaps of the candidate pairs (no dependence on flags).
+    auto ball_ball = [&](std::uint32_t k, std::uint32_t self, double& kt, double& kr) {
+        const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
+        const double dist = norm(balls_.position[j] - balls_.position[i]);
+        const double ri = balls_.radius[i], rj = balls_.radius[j];
+        if (dist >= ri + rj) return;
+        const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
+        const double ks = kn / p.stiffness_ratio;
+        const double lever = (self == i ? ri : rj) - 0.5 * (ri + rj - dist);
+        kt += std::max(kn, ks);
+        kr += ks * lever * lever;
+    };
+    double best = std::numeric_limits<double>::max();
+#pragma omp parallel for schedule(static) reduction(min : best)
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = balls_.radius[i];
+        double kt = 0.0, kr = 0.0;
+        const auto self = static_cast<std::uint32_t>(i);
+        if (i + 1 < adjacency_.offsets.size())
+            for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e)
+                ball_ball(adjacency_.entries[e] >> 1, self, kt, kr);
+        if (i + 1 < wall_adjacency_.offsets.size())
+            for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
+                const std::uint32_t k = wall_adjacency_.entries[e];
+                double gap;
+                Vec3 nrm;
+                if (!ball_wall_gap(walls_[wall_contacts_.wall[k]], balls_.position[i], r, gap, nrm) || gap >= 0.0)
+                    continue;
+                const double kn = linear_normal_stiffness(p, r, r);
+                const double ks = kn / p.stiffness_ratio;
+                kt += std::max(kn, ks);
+                kr += ks * (r + gap) * (r + gap);
+            }
+        // A ball without contacts is given one nominal contact with a like ball.
+        const double kn_nominal = linear_normal_stiffness(p, r, 2.0 * r);
+        const double ks_nominal = kn_nominal / p.stiffness_ratio;
+        kt = std::max(kt, std::max(kn_nominal, ks_nominal));
+        kr = std::max(kr, ks_nominal * r * r);
+        const double limit = std::min(std::sqrt(balls_.mass[i] / kt), std::sqrt(balls_.inertia[i] / kr));
+        best = std::min(best, limit);
+    }
+    return best;
+}
+
+void Simulation::compute_contact_forces() {
+    const auto t0 = Clock::now();
+    const double dt = dt_ > 0.0 ? dt_ : settings_.fixed_time_step_s;
+    const LinearParams& p = settings_.linear;
+    const std::size_t m = contacts_.size();
+    const BallStore& b = balls_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
+        const Vec3 d = b.position[j] - b.position[i];
+        const double dist = norm(d);
+        const double ri = b.radius[i], rj = b.radius[j];
+        const double overlap = ri + rj - dist;
+        if (overlap <= 0.0 || dist == 0.0) {
+            contacts_.shear_force[k] = {};
+            contacts_.force[k] = {};
+            contacts_.moment1[k] = {};
+            contacts_.moment2[k] = {};
+            contacts_.energy[k] = 0.0;
+            contacts_.touching[k] = 0;
+            if (dist > 0.0) contacts_.normal[k] = d / dist;
+            continue;
+        }
+        const Vec3 n = d / dist;
+        const Vec3 xc = b.position[i] + n * (ri - 0.5 * overlap);
+        const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
+                          (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
+        const Vec3 step_disp = vrel * dt;
+        ContactKinematics kin{n, overlap, step_disp - n * dot(step_disp, n),
+                              (b.spin[i] + b.spin[j]) * (0.5 * dt)};
+        const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
+        const Vec3 old_n = contacts_.touching[k] ? contacts_.normal[k] : n;
+        const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, p.friction, old_n, contacts_.shear_force[k]);
+        contacts_.force[k] = f.force_on_2_n;
+        contacts_.moment2[k] = cross(xc - b.position[j], f.force_on_2_n);
+        contacts_.moment1[k] = cross(xc - b.position[i], -f.force_on_2_n);
+        const double fn = kn * overlap;
+        contacts_.energy[k] = 0.5 * fn * fn / kn +
+                              0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
+        contacts_.normal[k] = n;
+        contacts_.touching[k] = 1;
+    }
+    times_.contacts += seconds_since(t0);
+}
+
+void Simulation::compute_wall_forces() {
+    const auto t0 = Clock::now();
+    const double dt = dt_ > 0.0 ? dt_ : settings_.fixed_time_step_s;
+    const LinearParams& p = settings_.linear;
+    const std::size_t m = wall_contacts_.size();
+    const BallStore& b = balls_;
+    WallContacts& wc = wall_contacts_;
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::uint32_t i = wc.ball[k];
+        const Wall& w = walls_[wc.wall[k]];
+        const double r = b.radius[i];
+        double gap;
+        Vec3 n;
+        const bool faces = ball_wall_gap(w, b.position[i], r, gap, n);
+        const double overlap = -gap - wc.reference_overlap[k];
+        if (!faces || overlap <= 0.0) {
+            if (!faces || gap >= 0.0) wc.reference_overlap[k] = 0.0;  // contact lost: reference is spent
+            wc.shear_force[k] = {};
+            wc.force[k] = {};
+            wc.moment[k] = {};
+            wc.energy[k] = 0.0;
+            wc.touching[k] = 0;
+            continue;
+        }
+        const Vec3 xc = b.position[i] - n * (r + 0.5 * gap);
+        const Vec3 vrel = b.velocity[i] + cross(b.spin[i], xc - b.position[i]) - w.velocity_m_per_s;
+        const Vec3 step_disp = vrel * dt;
+        ContactKinematics kin{n, overlap, step_disp - n * dot(step_disp, n), b.spin[i] * (0.5 * dt)};
+        const double kn = linear_normal_stiffness(p, r, r);
+        const double mu = w.friction >= 0.0 ? w.friction : p.friction;
+        const Vec3 old_n = wc.touching[k] ? wc.normal[k] : n;
+        const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, mu, old_n, wc.shear_force[k]);
+        wc.force[k] = f.force_on_2_n;
+        wc.moment[k] = cross(xc - b.position[i], f.force_on_2_n);
+        const double fn = kn * overlap;
+        wc.energy[k] = 0.5 * fn * fn / kn + 0.5 * norm2(wc.shear_force[k]) * p.stiffness_ratio / kn;
+        wc.normal[k] = n;
+        wc.touching[k] = 1;
+    }
+    // Wall reactions, summed in the table's fixed (ball id, wall) order.
+    for (Wall& w : walls_) w.force_n = {};
+    for (std::size_t k = 0; k < m; ++k)
+        if (wc.touching[k]) walls_[wc.wall[k]].force_n -= wc.force[k];
+    times_.walls += seconds_since(t0);
+}
+
+void Simulation::gather_forces() {
+    const auto t0 = Clock::now();
+    const std::size_t n = balls_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec3 f, m;
+        for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
+            const std::uint32_t entry = adjacency_.entries[e];
+            const std::uint32_t k = entry >> 1;
+            if (entry & 1u) {
+                f += contacts_.force[k];
+                m += contacts_.moment2[k];
+            } else {
+                f -= contacts_.force[k];
+                m += contacts_.moment1[k];
+            }
+        }
+        for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
+            const std::uint32_t k = wall_adjacency_.entries[e];
+            f += wall_contacts_.force[k];
+            m += wall_contacts_.moment[k];
+        }
+        balls_.force[i] = f;
+        balls_.moment[i] = m;
+    }
+    times_.gather += seconds_since(t0);
+}
+
+void Simulation::integrate(double dt) {
+    const auto t0 = Clock::now();
+    BallStore& b = balls_;
+    const std::size_t n = b.size();
+    const double alpha = settings_.damping;
+    const Vec3 g = settings_.gravity_m_per_s2;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        if (b.rotation_slot(i) >= 0) continue;
+        const Vec3 f = b.force[i] + b.applied_force[i] + g * b.mass[i];
+        const Vec3 m = b.moment[i] + b.applied_moment[i];
+        const std::uint8_t fixed = b.fixed[i];
+        for (int c = 0; c < 3; ++c) {
+            if (!(fixed & (kFixVelocityX << c)))
+                b.velocity[i][c] += damped(f[c], b.velocity[i][c], alpha) / b.mass[i] * dt;
+            if (!(fixed & (kFixSpinX << c)))
+                b.spin[i][c] += damped(m[c], b.spin[i][c], alpha) / b.inertia[i] * dt;
+        }
+        b.position[i] += b.velocity[i] * dt;
+    }
+    // Exact rigid rotations: the pose from the start pose; velocity at the mid-step pose so that v·Δt is
+    // the step's chord to O(Δt³), matching the leap-frog half-step velocities of the other balls.
+    const double t_new = time_ + dt;
+    for (std::size_t r = 0; r < b.rotated.size(); ++r) {
+        const std::uint32_t i = b.rotated[r];
+        const RigidRotation& rot = b.rotations[r];
+        const Vec3 omega = rot.axis * rot.rate_rad_per_s;
+        const Vec3 arm0 = rot.start_position_m - rot.point_m;
+        b.position[i] = rot.point_m + rotate_by_vector(arm0, omega * (t_new - rot.start_time_s));
+        const Vec3 mid = rotate_by_vector(arm0, omega * (t_new - 0.5 * dt - rot.start_time_s));
+        b.velocity[i] = cross(omega, mid);
+        b.spin[i] = omega;
+    }
+    times_.integrate += seconds_since(t0);
+}
+
+void Simulation::move_walls(double dt) {
+    for (Wall& w : walls_) w.point_m += w.velocity_m_per_s * dt;
+}
+
+double Simulation::kinetic_energy_j() const {
+    const BallStore& b = balls_;
+    return deterministic_sum(b.size(), [&](std::size_t i) {
+        return 0.5 * b.mass[i] * norm2(b.velocity[i]) + 0.5 * b.inertia[i] * norm2(b.spin[i]);
+    });
+}
+
+double Simulation::elastic_energy_j() const {
+    return deterministic_sum(contacts_.size(), [&](std::size_t k) { return contacts_.energy[k]; }) +
+           deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; });
+}
+
+std::size_t Simulation::touching_contacts() const {
+    std::size_t n = 0;
+    for (std::uint8_t t : contacts_.touching) n += t;
+    for (std::uint8_t t : wall_contacts_.touching) n += t;
+    return n;
+}
+
+double Simulation::max_overlap_m() const {
+    double best = 0.0;
+    const std::size_t m = contacts_.size();
+#pragma omp parallel for schedule(static) reduction(max : best)
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
+        best = std::max(best, balls_.radius[i] + balls_.radius[j] - norm(balls_.position[j] - balls_.position[i]));
+    }
+    return best;
+}
+
+}  // namespace crushlab
+
+namespace crushlab {
+namespace {
+template <class V>
+std::size_t bytes(const V& v) { return v.capacity() * sizeof(typename V::value_type); }
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+    const BallStore& b = balls_;
+    std::size_t total = bytes(b.id) + bytes(b.position) + bytes(b.velocity) + bytes(b.spin) + bytes(b.force) +
+                        bytes(b.moment) + bytes(b.applied_force) + bytes(b.applied_moment) +
+                        bytes(b.start_position) + bytes(b.radius) + bytes(b.mass) + bytes(b.inertia) +
+                        bytes(b.density) + bytes(b.fixed) + bytes(b.by_id()) + b.size() * 3 * sizeof(void*);
+    const BallContacts& c = contacts_;
+    total += bytes(c.ball1) + bytes(c.ball2) + bytes(c.shear_force) + bytes(c.normal) + bytes(c.force) +
+             bytes(c.moment1) + bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
+    const WallContacts& w = wall_contacts_;
+    total += bytes(w.ball) + bytes(w.wall) + bytes(w.shear_force) + bytes(w.normal) + bytes(w.reference_overlap) +
+             bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);
+    total += bytes(adjacency_.offsets) + bytes(adjacency_.entries) + bytes(wall_adjacency_.offsets) +
+             bytes(wall_adjacency_.entries) + bytes(reference_positions_);
+    return total;
+}
+
+}  // namespace crushlab

@@ -1,0 +1,103 @@
+#pragma once
+/// \file Simulation: the DEM step — neighbour search, contact forces, gather, walls, integration.
+#include <cstdint>
+#include <vector>
+
+#include "contact/linear.hpp"
+#include "model/ball_store.hpp"
+#include "model/contact_table.hpp"
+#include "model/wall.hpp"
+
+namespace crushlab {
+
+/// Settings of the engine (all SI).
+struct SimulationSettings {
+    LinearParams linear;                ///< linear model of unbonded ball–ball and ball–wall contacts
+    double damping = 0.0;               ///< local non-viscous damping α in [0, 1)
+    Vec3 gravity_m_per_s2;              ///< gravitational acceleration [m/s²]
+    double fixed_time_step_s = 0.0;     ///< > 0: use this step; 0: automatic
+    double time_step_factor = 0.8;      ///< safety factor f of the automatic step (0, 1]
+    int time_step_interval = 100;       ///< automatic step recomputed every this many steps (and on rebuild)
+    double skin_m = 0.0;                ///< Verlet skin [m]; 0: 0.2 × the smallest radius
+};
+
+/// Time spent in each stage of the step [s], accumulated.
+struct StageTimes {
+    double neighbours = 0, contacts = 0, walls = 0, gather = 0, integrate = 0;
+};
+
+/// The DEM engine. Owns balls, walls and contacts; a lab test or a runner composes it and drives the
+/// walls between steps. Every result is bitwise identical for any thread count.
+class Simulation {
+public:
+    explicit Simulation(SimulationSettings settings);
+
+    BallStore& balls() { return balls_; }
+    const BallStore& balls() const { return balls_; }
+    std::vector<Wall>& walls() { return walls_; }
+    const std::vector<Wall>& walls() const { return walls_; }
+    /// Adds a wall (its start point is recorded) and returns its index.
+    std::size_t add_wall(const Wall& wall);
+    const SimulationSettings& settings() const { return settings_; }
+    SimulationSettings& settings() { return settings_; }
+
+    /// Advances one step of time_step().
+    void step();
+    /// Advances n steps.
+    void run(std::uint64_t n);
+
+    double time_s() const { return time_; }
+    std::uint64_t step_count() const { return step_; }
+    /// The time step the next step will use [s] (computed on first use when automatic).
+    double time_step_s();
+    /// The automatic step estimate from the current contacts (flat-joint.md §7), before the factor.
+    double critical_time_step_s() const;
+
+    /// Σ ½mv² + ½Iω² [J], at the half-step velocities (deterministic reduction).
+    double kinetic_energy_j() const;
+    /// Elastic energy stored in all contacts after the last step [J].
+    double elastic_energy_j() const;
+    /// Number of ball–ball and ball–wall contacts touching after the last step.
+    std::size_t touching_contacts() const;
+    /// The contact force (ball–ball and ball–wall) on ball i after the last step [N].
+    const Vec3& contact_force(std::size_t i) const { return balls_.force[i]; }
+    /// Largest ball–ball overlap after the last step [m].
+    double max_overlap_m() const;
+
+    const BallContacts& ball_contacts() const { return contacts_; }
+    const WallContacts& wall_contacts() const { return wall_contacts_; }
+    std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+    /// Forces a neighbour rebuild at the next step (after balls or radii were edited by hand).
+    void invalidate_neighbours() { neighbours_valid_ = false; }
+    const StageTimes& stage_times() const { return times_; }
+    /// Bytes held by the ball store, the contact tables and the neighbour data (capacities).
+    std::size_t memory_bytes() const;
+
+private:
+    void update_neighbours_if_needed();
+    void compute_contact_forces();
+    void compute_wall_forces();
+    void gather_forces();
+    void integrate(double dt);
+    void move_walls(double dt);
+    double skin() const;
+
+    SimulationSettings settings_;
+    BallStore balls_;
+    std::vector<Wall> walls_;
+    BallContacts contacts_;
+    WallContacts wall_contacts_;
+    Adjacency adjacency_, wall_adjacency_;
+    std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild
+    std::vector<Vec3> wall_reference_points_;  ///< wall points at the last rebuild
+    bool neighbours_valid_ = false;
+    std::vector<std::uint8_t> stress_free_pending_;  ///< walls whose present contacts start at zero force
+    double time_ = 0.0;
+    double dt_ = 0.0;
+    std::uint64_t step_ = 0;
+    std::uint64_t last_dt_step_ = 0;
+    std::uint64_t rebuilds_ = 0;
+    StageTimes times_;
+};
+
+}  // namespace crushlab

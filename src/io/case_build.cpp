@@ -1,0 +1,23 @@
+#include "io/case_build.hpp"
+
+#include "core/error.hpp"
+
+namespace crushlab {
+
+Simulation build_simulation(const CaseConfig& c) {
+    Simulation sim(c.settings);
+    for (const BallSpec& b : c.balls) sim.balls().add(b);
+    if (c.packing) {
+        std::vector<BallSpec> cloud;
+        try {
+            cloud = random_cloud(*c.packing);
+        } catch (const InputError& e) {
+            throw InputError(c.path, 0, "packing", e.what());
+        }
+        for (const BallSpec& b : cloud) sim.balls().add(b);
+    }
+    for (const Wall& w : c.walls) sim.add_wall(w);
+    return sim;
+}
+
+}  // namespace crushlab

@@ -1,0 +1,235 @@
+#include "io/case_file.hpp"
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "io/toml_reader.hpp"
+
+namespace crushlab {
+namespace {
+
+void read_simulation(TableReader r, CaseConfig& c) {
+    SimulationSettings& s = c.settings;
+    const bool has_steps = r.has("steps"), has_duration = r.has("duration_s");
+    if (has_steps == has_duration)
+        r.fail(has_steps ? "duration_s" : "steps", nullptr,
+               "give exactly one of 'steps' (an integer >= 1) and 'duration_s' (a time > 0)");
+    c.stop.steps = static_cast<std::uint64_t>(r.integer_or("steps", 0, 1, std::int64_t{1} << 50));
+    c.stop.duration_s = r.number_or("duration_s", 0.0, Range::positive());
+    s.fixed_time_step_s = r.number_or("time_step_s", 0.0, Range::positive());
+    s.time_step_factor = r.number_or("time_step_factor", 0.8, {0.0, 1.0, true, false});
+    s.damping = r.number_or("damping", 0.0, Range::half_open(0.0, 1.0));
+    s.gravity_m_per_s2 = r.vec3_or("gravity_m_per_s2", {});
+    s.skin_m = r.number_or("skin_m", 0.0, Range::non_negative());
+    r.finish();
+}
+
+void read_linear(TableReader r, LinearParams& p) {
+    p.effective_modulus_pa = r.number("effective_modulus_pa", Range::positive());
+    p.stiffness_ratio = r.number_or("stiffness_ratio", 1.0, Range::positive());
+    p.friction = r.number_or("friction", 0.0, Range::non_negative());
+    r.finish();
+}
+
+CloudSpec read_packing(TableReader r) {
+    CloudSpec p;
+    p.count = static_cast<std::size_t>(r.integer("balls", 1, 10'000'000));
+    p.diameter_min_m = r.number("diameter_min_m", Range::positive());
+    p.diameter_max_m = r.number("diameter_max_m", Range::positive());
+    if (p.diameter_max_m < p.diameter_min_m)
+        r.fail("diameter_max_m", r.node("diameter_max_m"), "must be >= diameter_min_m (" +
+               std::to_string(p.diameter_min_m) + ")");
+    p.density_kg_per_m3 = r.number("density_kg_per_m3", Range::positive());
+    p.box_min_m = r.vec3("region_min_m");
+    p.box_max_m = r.vec3("region_max_m");
+    for (int k = 0; k < 3; ++k)
+        if (p.box_max_m[k] - p.box_min_m[k] < p.diameter_max_m)
+            r.fail("region_max_m", r.node("region_max_m"),
+                   "must exceed region_min_m by at least diameter_max_m in every component");
+    p.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    r.finish();
+    return p;
+}
+
+BallSpec read_ball(TableReader r) {
+    BallSpec b;
+    b.id = static_cast<std::uint64_t>(r.integer("id", 0, std::numeric_limits<std::int64_t>::max()));
+    b.position_m = r.vec3("position_m");
+    b.radius_m = r.number("radius_m", Range::positive());
+    b.density_kg_per_m3 = r.number("density_kg_per_m3", Range::positive());
+    b.velocity_m_per_s = r.vec3_or("velocity_m_per_s", {});
+    b.spin_rad_per_s = r.vec3_or("spin_rad_per_s", {});
+    b.applied_force_n = r.vec3_or("applied_force_n", {});
+    b.applied_moment_n_m = r.vec3_or("applied_moment_n_m", {});
+    if (const toml::table* t = r.table("prescribed")) {
+        TableReader p(*t, r.file(), r.key_path("prescribed"));
+        static const char* names[6] = {"velocity_x_m_per_s", "velocity_y_m_per_s", "velocity_z_m_per_s",
+                                       "spin_x_rad_per_s",   "spin_y_rad_per_s",   "spin_z_rad_per_s"};
+        for (int k = 0; k < 6; ++k) {
+            if (!p.has(names[k])) {
+                p.node(names[k]);
+                continue;
+            }
+            const double v = p.number(names[k], Range::any());
+            if (k < 3) b.velocity_m_per_s[k] = v; else b.spin_rad_per_s[k - 3] = v;
+            b.fixed |= static_cast<std::uint8_t>(1u << k);
+        }
+        p.finish();
+    }
+    if (const toml::table* t = r.table("rigid_rotation")) {
+        TableReader p(*t, r.file(), r.key_path("rigid_rotation"));
+        RigidRotation rot;
+        rot.axis = p.direction("axis");
+        rot.point_m = p.vec3("point_m");
+        rot.rate_rad_per_s = p.number("rate_rad_per_s", Range::any());
+        rot.start_position_m = b.position_m;
+        rot.start_time_s = 0.0;
+        p.finish();
+        if (b.fixed) r.fail("rigid_rotation", r.node("rigid_rotation"), "cannot be combined with 'prescribed'");
+        b.rotation = rot;
+    }
+    r.finish();
+    return b;
+}
+
+Wall read_wall(TableReader r) {
+    Wall w;
+    w.name = r.string("name");
+    if (w.name.empty() || w.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        r.fail("name", r.node("name"), "must be a non-empty name of lower-case letters, digits and '_'");
+    const std::string shape = r.string_or("shape", "plane", {"plane", "rectangle", "disk"});
+    w.shape = shape == "plane" ? WallShape::Plane : shape == "rectangle" ? WallShape::Rectangle : WallShape::Disk;
+    w.point_m = r.vec3("point_m");
+    w.normal = r.direction("normal");
+    if (w.shape == WallShape::Rectangle) {
+        const toml::node* at = r.node("axis_u");
+        Vec3 u = r.direction("axis_u");
+        u = u - w.normal * dot(u, w.normal);
+        if (norm(u) < 1e-9) r.fail("axis_u", at, "must not be parallel to the normal");
+        w.axis_u = normalized(u);
+        w.half_extent_u_m = r.number("half_extent_u_m", Range::positive());
+        w.half_extent_v_m = r.number("half_extent_v_m", Range::positive());
+    }
+    if (w.shape == WallShape::Disk) w.radius_m = r.number("radius_m", Range::positive());
+    w.velocity_m_per_s = r.vec3_or("velocity_m_per_s", {});
+    w.stress_free_start = r.boolean_or("stress_free_start", false);
+    w.friction = r.number_or("friction", -1.0, Range::non_negative());
+    r.finish();
+    return w;
+}
+
+void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& walls,
+                 const std::set<std::uint64_t>& ball_ids, std::uint64_t generated_first, std::uint64_t generated_last) {
+    const toml::node* history_node = r.has("history") ? r.node("history") : nullptr;
+    const std::vector<std::string> items =
+        history_node ? r.strings_or("history") : std::vector<std::string>{"step", "time", "kinetic_energy"};
+    static const std::map<std::string, HistoryItem::Kind> plain = {
+        {"step", HistoryItem::Kind::Step}, {"time", HistoryItem::Kind::Time},
+        {"time_step", HistoryItem::Kind::TimeStep}, {"kinetic_energy", HistoryItem::Kind::KineticEnergy},
+        {"elastic_energy", HistoryItem::Kind::ElasticEnergy}, {"contacts", HistoryItem::Kind::Contacts}};
+    static const std::map<std::string, HistoryItem::Kind> wall_kinds = {
+        {"wall_force", HistoryItem::Kind::WallForce}, {"wall_position", HistoryItem::Kind::WallPosition}};
+    static const std::map<std::string, HistoryItem::Kind> ball_kinds = {
+        {"ball_contact_force", HistoryItem::Kind::BallContactForce},
+        {"ball_position", HistoryItem::Kind::BallPosition}, {"ball_velocity", HistoryItem::Kind::BallVelocity}};
+    const std::string allowed =
+        "step, time, time_step, kinetic_energy, elastic_energy, contacts, wall_force:<wall name>, "
+        "wall_position:<wall name>, ball_contact_force:<ball id>, ball_position:<ball id>, ball_velocity:<ball id>";
+    for (const std::string& item : items) {
+        HistoryItem h;
+        const auto colon = item.find(':');
+        const std::string head = item.substr(0, colon);
+        const std::string arg = colon == std::string::npos ? "" : item.substr(colon + 1);
+        if (colon == std::string::npos && plain.count(head)) {
+            h.kind = plain.at(head);
+        } else if (colon != std::string::npos && wall_kinds.count(head)) {
+            if (!walls.count(arg)) r.fail("history", history_node, "names wall '" + arg + "', which the case does not define");
+            h.kind = wall_kinds.at(head);
+            h.wall = arg;
+        } else if (colon != std::string::npos && ball_kinds.count(head)) {
+            std::uint64_t id = 0;
+            try {
+                std::size_t used = 0;
+                id = std::stoull(arg, &used);
+                if (used != arg.size()) throw std::invalid_argument(arg);
+            } catch (const std::exception&) {
+                r.fail("history", history_node, "'" + item + "': the ball id must be an integer");
+            }
+            if (!ball_ids.count(id) && !(id >= generated_first && id <= generated_last))
+                r.fail("history", history_node, "names ball " + arg + ", which the case does not define");
+            h.kind = ball_kinds.at(head);
+            h.ball = id;
+        } else {
+            r.fail("history", history_node, "has unknown item '" + item + "' (allowed: " + allowed + ")");
+        }
+        c.output.history.push_back(h);
+    }
+    c.output.history_every_steps = static_cast<std::uint64_t>(r.integer_or("history_every_steps", 100, 1, std::int64_t{1} << 50));
+    c.output.vtk_every_steps = static_cast<std::uint64_t>(r.integer_or("vtk_every_steps", 0, 0, std::int64_t{1} << 50));
+    c.output.vtk = r.boolean_or("vtk", true);
+    r.finish();
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& path) {
+    toml::table root;
+    try {
+        root = toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        throw InputError(path, static_cast<int>(e.source().begin.line), "",
+                         "is not valid TOML: " + std::string(e.description()));
+    }
+    CaseConfig c;
+    c.path = path;
+    TableReader r(root, path, "");
+    c.title = r.string_or("title", "");
+    const toml::table* sim = r.table("simulation");
+    if (!sim) r.fail("simulation", nullptr, "is required: a [simulation] table with 'steps' or 'duration_s'");
+    read_simulation(TableReader(*sim, path, "simulation"), c);
+    const toml::table* linear = r.table("linear");
+    if (!linear) r.fail("linear", nullptr, "is required: a [linear] table with at least 'effective_modulus_pa'");
+    read_linear(TableReader(*linear, path, "linear"), c.settings.linear);
+
+    std::set<std::uint64_t> ids;
+    std::uint64_t max_id = 0;
+    for (const toml::table* t : r.tables("balls")) {
+        TableReader br(*t, path, "balls[" + std::to_string(c.balls.size()) + "]");
+        BallSpec b = read_ball(br);
+        if (!ids.insert(b.id).second) br.fail("id", br.node("id"), "repeats ball id " + std::to_string(b.id) + "; ids must be unique");
+        max_id = std::max(max_id, b.id);
+        c.balls.push_back(b);
+    }
+    std::uint64_t gen_first = 1, gen_last = 0;
+    if (const toml::table* p = r.table("packing")) {
+        c.packing = read_packing(TableReader(*p, path, "packing"));
+        c.packing->first_id = ids.empty() ? 1 : max_id + 1;
+        gen_first = c.packing->first_id;
+        gen_last = gen_first + c.packing->count - 1;
+    }
+    if (c.balls.empty() && !c.packing) r.fail("balls", nullptr, "the case has no balls: give [[balls]] or [packing]");
+    std::set<std::string> wall_names;
+    for (const toml::table* t : r.tables("walls")) {
+        TableReader wr(*t, path, "walls[" + std::to_string(c.walls.size()) + "]");
+        Wall w = read_wall(wr);
+        if (!wall_names.insert(w.name).second) wr.fail("name", wr.node("name"), "repeats wall name '" + w.name + "'; names must be unique");
+        c.walls.push_back(w);
+    }
+    const toml::table* out = r.table("output");
+    toml::table empty;
+    read_output(TableReader(out ? *out : empty, path, "output"), c, wall_names, ids, gen_first, gen_last);
+    r.finish();
+    return c;
+}
+
+CaseConfig load_case(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_case(text.str(), path);
+}
+
+}  // namespace crushlab

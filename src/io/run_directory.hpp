@@ -1,0 +1,14 @@
+#pragma once
+/// \file Run directories and rename-atomic file writes.
+#include <string>
+
+namespace crushlab {
+
+/// Writes content to path through a temporary file in the same directory renamed over path, so that a
+/// reader sees either the old file or the whole new one. Throws std::runtime_error on failure.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+/// Creates the run directory (and parents) if needed. Throws std::runtime_error on failure.
+void make_run_directory(const std::string& path);
+
+}  // namespace crushlab

@@ -1,0 +1,27 @@
+#pragma once
+/// \file VTK XML output for ParaView: balls as .vtu (binary appended data) and .pvd time series.
+#include <string>
+#include <vector>
+
+namespace crushlab {
+
+class BallStore;
+
+/// Writes the balls as an unstructured grid of vertices with point data id, radius_m, velocity_m_per_s,
+/// spin_rad_per_s, displacement_m and force_n (rename-atomic).
+void write_balls_vtu(const std::string& path, const BallStore& balls);
+
+/// A .pvd collection that links snapshot files with their times; rewritten atomically on each add.
+class PvdSeries {
+public:
+    explicit PvdSeries(std::string path) : path_(std::move(path)) {}
+    /// Adds a snapshot (file name relative to the .pvd) at time t and rewrites the .pvd.
+    void add(double time_s, const std::string& file);
+    std::size_t size() const { return entries_.size(); }
+
+private:
+    std::string path_;
+    std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace crushlab

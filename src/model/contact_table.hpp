@@ -1,0 +1,57 @@
+#pragma once
+/// \file Persistent contact tables: flat arrays of contact state keyed by the ordered id pair, with the
+/// per-ball adjacency used to gather forces in a canonical order.
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+#include "search/neighbour_search.hpp"
+
+namespace crushlab {
+
+/// Ball–ball contacts (linear model), one entry per candidate pair of the neighbour list.
+/// Entries are sorted by (id of ball1, id of ball2) with id(ball1) < id(ball2).
+struct BallContacts {
+    std::vector<std::uint32_t> ball1, ball2;  ///< ball indices
+    // State (survives neighbour rebuilds):
+    std::vector<Vec3> shear_force;            ///< shear force on ball2 [N]
+    std::vector<Vec3> normal;                 ///< last step's unit normal from ball1 to ball2
+    // Per-step results:
+    std::vector<Vec3> force;                  ///< force on ball2 [N] (ball1 gets −force)
+    std::vector<Vec3> moment1, moment2;       ///< moments on ball1, ball2 about their centres [N·m]
+    std::vector<double> energy;               ///< elastic energy stored in the contact [J]
+    std::vector<std::uint8_t> touching;       ///< 1 when in contact this step
+
+    std::size_t size() const { return ball1.size(); }
+    /// Replaces the entries by new_pairs (sorted like the table), carrying the state of every pair that
+    /// was already present; new pairs start with no shear force. ids: the balls' ids.
+    void rebuild(const std::vector<BallPair>& new_pairs, const std::vector<std::uint64_t>& ids);
+};
+
+/// Ball–wall contacts, sorted by (ball id, wall index).
+struct WallContacts {
+    std::vector<std::uint32_t> ball, wall;    ///< ball index, wall index
+    std::vector<Vec3> shear_force;            ///< shear force on the ball [N]
+    std::vector<Vec3> normal;                 ///< last unit normal from the wall to the ball
+    std::vector<double> reference_overlap;    ///< overlap at which the force is zero [m]
+    std::vector<Vec3> force;                  ///< force on the ball [N]
+    std::vector<Vec3> moment;                 ///< moment on the ball about its centre [N·m]
+    std::vector<double> energy;               ///< elastic energy [J]
+    std::vector<std::uint8_t> touching;
+
+    std::size_t size() const { return ball.size(); }
+    void rebuild(const std::vector<WallPair>& new_pairs, const std::vector<std::uint64_t>& ids);
+};
+
+/// Compressed per-ball adjacency: for ball i, entries[offsets[i] .. offsets[i+1]) are contact indices
+/// with the low bit telling the side (0: the ball is ball1, 1: ball2), sorted by partner id.
+struct Adjacency {
+    std::vector<std::uint32_t> offsets;
+    std::vector<std::uint32_t> entries;
+    /// Builds it from contacts sorted by the ordered id pair (the order is then the partner-id order).
+    void build(const BallContacts& contacts, std::size_t ball_count);
+    /// Builds it for wall contacts: entries are plain wall-contact indices in wall order.
+    void build(const WallContacts& contacts, std::size_t ball_count);
+};
+
+}  // namespace crushlab

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Default suite (label "default"); the slow tier has its own executable (label "slow").
+add_executable(crushlab_tests
+  core/vec3_test.cpp
+  model/ball_store_test.cpp
+  search/neighbour_search_test.cpp
+  engine/determinism_test.cpp
+  engine/prescribed_motion_test.cpp
+  verification/collision_test.cpp
+  verification/settling_test.cpp
+  verification/rolling_test.cpp
+  io/case_file_test.cpp
+  io/cli_test.cpp
+)
+target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main)
+target_compile_definitions(crushlab_tests PRIVATE
+  CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"
+  CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(crushlab_tests crushlab)
+gtest_discover_tests(crushlab_tests PROPERTIES LABELS default DISCOVERY_TIMEOUT 60)
+
+add_executable(crushlab_slow_tests
+  verification/energy_gas_test.cpp
+)
+target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main)
+gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)

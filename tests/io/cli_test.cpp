@@ -1,0 +1,131 @@
+// The command line as a user meets it: exit status, messages on stderr, the files of a run directory.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+    int status;
+    std::string err, out;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+Result crushlab(const std::string& args, const fs::path& dir) {
+    const fs::path err = dir / "stderr.txt", out = dir / "stdout.txt";
+    const std::string cmd = std::string(CRUSHLAB_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int raw = std::system(cmd.c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err), slurp(out)};
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() / ("crushlab_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path write(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return dir_ / name;
+    }
+    fs::path dir_;
+};
+
+const char* kCase = R"([simulation]
+steps = 300
+gravity_m_per_s2 = [0, 0, -9.81]
+damping = 0.7
+[linear]
+effective_modulus_pa = 1e7
+friction = 0.3
+[[balls]]
+id = 1
+position_m = [0, 0, 0.0011]
+radius_m = 0.001
+density_kg_per_m3 = 2650
+[[walls]]
+name = "floor"
+point_m = [0, 0, 0]
+normal = [0, 0, 1]
+[output]
+history = ["step", "time", "kinetic_energy", "wall_force:floor", "ball_contact_force:1"]
+history_every_steps = 50
+)";
+
+TEST_F(Cli, VersionAndHelp) {
+    const Result v = crushlab("--version", dir_);
+    EXPECT_EQ(v.status, 0);
+    EXPECT_NE(v.out.find("crushlab " CRUSHLAB_VERSION), std::string::npos);
+    const Result h = crushlab("--help", dir_);
+    EXPECT_EQ(h.status, 0);
+    EXPECT_NE(h.out.find("run"), std::string::npos);
+    EXPECT_NE(h.out.find("bench"), std::string::npos);
+}
+
+TEST_F(Cli, RunWritesTheRunDirectory) {
+    const fs::path c = write("case.toml", kCase);
+    const Result r = crushlab("run " + c.string() + " --out " + (dir_ / "run").string() + " --threads 1", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.out.empty()) << "stdout must carry only machine-readable output";
+    EXPECT_NE(r.err.find("done: 300 steps"), std::string::npos) << r.err;
+    const std::string history = slurp(dir_ / "run" / "history.csv");
+    EXPECT_EQ(history.substr(0, history.find('\n')),
+              "step,time_s,kinetic_energy_j,wall_floor_force_n,wall_floor_force_x_n,wall_floor_force_y_n,"
+              "wall_floor_force_z_n,ball_1_contact_force_x_n,ball_1_contact_force_y_n,ball_1_contact_force_z_n");
+    EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 1 + 7);  // header + steps 0, 50, ..., 300
+    const std::string summary = slurp(dir_ / "run" / "summary.json");
+    EXPECT_NE(summary.find("\"status\": \"complete\""), std::string::npos);
+    EXPECT_NE(summary.find("\"steps\": 300"), std::string::npos);
+    const std::string pvd = slurp(dir_ / "run" / "vtk" / "balls.pvd");
+    EXPECT_NE(pvd.find("balls_000001.vtu"), std::string::npos);
+    const std::string vtu = slurp(dir_ / "run" / "vtk" / "balls_000001.vtu");
+    EXPECT_NE(vtu.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+    EXPECT_NE(vtu.find("Name=\"displacement_m\""), std::string::npos);
+}
+
+TEST_F(Cli, BadCaseExitsTwoNamingTheKeyAndWritesNothing) {
+    std::string text = kCase;
+    text.replace(text.find("friction = 0.3"), 14, "friction = -0.3");
+    const fs::path c = write("bad.toml", text);
+    const fs::path out = dir_ / "never";
+    const Result r = crushlab("run " + c.string() + " --out " + out.string(), dir_);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("bad.toml:7: key 'linear.friction': must be >= 0 (got -0.3)"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, MissingCaseFileAndBadOptionsExitTwo) {
+    const Result missing = crushlab("run " + (dir_ / "nope.toml").string() + " --out " + (dir_ / "x").string(), dir_);
+    EXPECT_EQ(missing.status, 2);
+    EXPECT_NE(missing.err.find("nope.toml"), std::string::npos);
+    const Result option = crushlab("run case.toml", dir_);
+    EXPECT_EQ(option.status, 2);
+    EXPECT_NE(option.err.find("--out"), std::string::npos) << option.err;
+    const Result threads = crushlab("bench --threads -1", dir_);
+    EXPECT_EQ(threads.status, 2);
+}
+
+TEST_F(Cli, BenchPrintsJsonOnStdout) {
+    const Result r = crushlab("bench --balls 300 --steps 20 --threads 1", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("\"ball_steps_per_second\""), std::string::npos);
+    EXPECT_NE(r.out.find("\"balls\": 300"), std::string::npos);
+}
+
+}  // namespace
