@@ -83,6 +83,8 @@ struct BadCase {
     std::string words;     // and a word of what is allowed
 };
 
+void PrintTo(const BadCase& b, std::ostream* os) { *os << b.name; }
+
 class BadCaseFile : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadCaseFile, NamesFileLineAndKey) {

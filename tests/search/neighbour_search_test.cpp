@@ -18,6 +18,8 @@ struct SearchCase {
     double skin;
 };
 
+void PrintTo(const SearchCase& c, std::ostream* os) { *os << "seed " << c.seed << ", " << c.count << " balls"; }
+
 class NeighbourSearch : public ::testing::TestWithParam<SearchCase> {};
 
 TEST_P(NeighbourSearch, ReturnsExactlyTheBruteForcePairs) {

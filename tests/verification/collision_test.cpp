@@ -16,6 +16,10 @@ struct CollisionCase {
     double speed;         // approach speed [m/s]
 };
 
+void PrintTo(const CollisionCase& c, std::ostream* os) {
+    *os << "R " << c.r1 << "/" << c.r2 << " m, E* " << c.modulus << " Pa, v " << c.speed << " m/s";
+}
+
 class HeadOnCollision : public ::testing::TestWithParam<CollisionCase> {};
 
 TEST_P(HeadOnCollision, ContactDurationAndRestitutionMatchTheSpring) {

@@ -14,6 +14,8 @@ struct RollingCase {
     double friction, speed;
 };
 
+void PrintTo(const RollingCase& c, std::ostream* os) { *os << "mu " << c.friction << ", v0 " << c.speed << " m/s"; }
+
 class SlidingToRolling : public ::testing::TestWithParam<RollingCase> {};
 
 TEST_P(SlidingToRolling, SlidingEndsAtTheRigidBodyTimeAndSpeed) {

@@ -4,11 +4,14 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "engine/simulation.hpp"
 
 namespace crushlab {
 namespace {
+
+const char* shape_name(WallShape s) { return s == WallShape::Plane ? "plane" : s == WallShape::Rectangle ? "rectangle" : "disk"; }
 
 class Settling : public ::testing::TestWithParam<WallShape> {};
 
@@ -43,7 +46,8 @@ TEST_P(Settling, OverlapIsWeightOverStiffness) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Walls, Settling,
-                         ::testing::Values(WallShape::Plane, WallShape::Rectangle, WallShape::Disk));
+                         ::testing::Values(WallShape::Plane, WallShape::Rectangle, WallShape::Disk),
+                         [](const auto& param_info) { return std::string(shape_name(param_info.param)); });
 
 }  // namespace
 }  // namespace crushlab
