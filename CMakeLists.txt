@@ -33,12 +33,16 @@ add_library(crushlab_lib
   src/model/ball_store.cpp
   src/model/wall.cpp
   src/model/contact_table.cpp
+  src/contact/flat_joint_geometry.cpp
+  src/contact/flat_joint.cpp
   src/search/neighbour_search.cpp
   src/engine/simulation.cpp
+  src/engine/joints.cpp
   src/genesis/random_packing.cpp
   src/io/case_file.cpp
   src/io/case_build.cpp
   src/io/csv_writer.cpp
+  src/io/crack_log.cpp
   src/io/vtk_writer.cpp
   src/io/run_directory.cpp
   src/app/run_case.cpp

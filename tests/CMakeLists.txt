@@ -4,6 +4,8 @@ include(GoogleTest)
 # Default suite (label "default"); the slow tier has its own executable (label "slow").
 add_executable(crushlab_tests
   core/vec3_test.cpp
+  contact/flat_joint_geometry_test.cpp
+  contact/flat_joint_test.cpp
   model/ball_store_test.cpp
   search/neighbour_search_test.cpp
   engine/determinism_test.cpp
@@ -11,10 +13,12 @@ add_executable(crushlab_tests
   verification/collision_test.cpp
   verification/settling_test.cpp
   verification/rolling_test.cpp
+  verification/flat_joint_breakage_test.cpp
   io/case_file_test.cpp
   io/cli_test.cpp
 )
 target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main)
+target_include_directories(crushlab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(crushlab_tests PRIVATE
   CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"
   CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/progress.hpp"
 #include "core/parallel.hpp"
 #include "io/case_build.hpp"
+#include "io/crack_log.hpp"
 #include "io/csv_writer.hpp"
 #include "io/run_directory.hpp"
 #include "io/vtk_writer.hpp"
@@ -28,6 +30,12 @@ public:
                 case HistoryItem::Kind::KineticEnergy: add("kinetic_energy_j", [](const Simulation& s) { return s.kinetic_energy_j(); }); break;
                 case HistoryItem::Kind::ElasticEnergy: add("elastic_energy_j", [](const Simulation& s) { return s.elastic_energy_j(); }); break;
                 case HistoryItem::Kind::Contacts: add("contacts", [](const Simulation& s) { return static_cast<double>(s.touching_contacts()); }); break;
+                case HistoryItem::Kind::Cracks:
+                    add("cracks_tension", [](const Simulation& s) { return static_cast<double>(s.joint_counts().cracks_tension); });
+                    add("cracks_shear", [](const Simulation& s) { return static_cast<double>(s.joint_counts().cracks_shear); });
+                    break;
+                case HistoryItem::Kind::BondedElements: add("bonded_elements", [](const Simulation& s) { return static_cast<double>(s.joint_counts().bonded_elements); }); break;
+                case HistoryItem::Kind::JointsDeleted: add("joints_deleted", [](const Simulation& s) { return static_cast<double>(s.joint_counts().deleted); }); break;
                 case HistoryItem::Kind::WallForce:
                 case HistoryItem::Kind::WallPosition: {
                     std::size_t w = 0;
@@ -92,6 +100,14 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     set_thread_count(o.threads);
     Simulation sim = build_simulation(c);  // may throw InputError: nothing is written yet
     const History history(c, sim);
+    std::size_t load_wall = sim.walls().size();
+    for (std::size_t w = 0; w < sim.walls().size(); ++w)
+        if (sim.walls()[w].name == c.output.load_wall) load_wall = w;
+    auto current_load = [&]() {
+        if (load_wall == sim.walls().size()) return CrackLoad{};
+        const Wall& w = sim.walls()[load_wall];
+        return CrackLoad{w.normal_force_n(), dot(w.point_m - w.start_point_m, w.normal)};
+    };
 
     make_run_directory(o.out_dir);
     const std::filesystem::path dir(o.out_dir);
@@ -99,6 +115,11 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     // A previous summary would describe another run: remove it before this one starts.
     std::filesystem::remove(dir / "summary.json");
     CsvWriter csv((dir / "history.csv").string(), history.columns());
+    std::optional<CrackLogWriter> cracks;
+    if (c.flat_joint) {
+        std::filesystem::remove(dir / "cracks.csv");
+        cracks.emplace((dir / "cracks.csv").string());
+    }
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     std::size_t snapshots = 0;
     auto snapshot = [&]() {
@@ -117,12 +138,18 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     auto done = [&]() {
         return c.stop.steps ? sim.step_count() >= c.stop.steps : sim.time_s() >= c.stop.duration_s;
     };
+    if (c.flat_joint) {
+        const JointCounts& jc = sim.joint_counts();
+        std::fprintf(stderr, "flat joints: %zu installed (%zu bonded, %zu gapped, %zu slit), %zu bonded elements\n",
+                     jc.installed, jc.bonded, jc.gapped, jc.slit, jc.bonded_elements);
+    }
     std::fprintf(stderr, "crushlab run %s: %zu balls, %zu walls, %d threads\n", c.path.c_str(), sim.balls().size(),
                  sim.walls().size(), thread_count());
     snapshot();
     csv.row(history.sample(sim));
     while (!done()) {
         sim.step();
+        if (cracks && !sim.step_cracks().empty()) cracks->write(sim.step_cracks(), current_load());
         const std::uint64_t s = sim.step_count();
         if (s % c.output.history_every_steps == 0) csv.row(history.sample(sim));
         if (c.output.vtk_every_steps && s % c.output.vtk_every_steps == 0) snapshot();
@@ -131,6 +158,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     if (sim.step_count() % c.output.history_every_steps != 0) csv.row(history.sample(sim));
     if (!c.output.vtk_every_steps || sim.step_count() % c.output.vtk_every_steps != 0) snapshot();
     csv.flush();
+    if (cracks) cracks->flush();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
     nlohmann::json j;
@@ -156,6 +184,15 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
                          {"force_n", {w.force_n.x, w.force_n.y, w.force_n.z}},
                          {"position_m", {w.point_m.x, w.point_m.y, w.point_m.z}}};
     j["walls"] = walls;
+    if (c.flat_joint) {
+        const JointCounts& jc = sim.joint_counts();
+        j["cracks"] = {{"tension", jc.cracks_tension}, {"shear", jc.cracks_shear}};
+        j["joints"] = {{"installed", jc.installed}, {"bonded", jc.bonded}, {"gapped", jc.gapped}, {"slit", jc.slit},
+                       {"deleted", jc.deleted}, {"bonded_elements", jc.bonded_elements},
+                       {"elements_per_joint", sim.joints().elements_per_joint}};
+        j["outputs"]["cracks"] = "cracks.csv";
+        j["outputs"]["crack_rows"] = cracks->rows();
+    }
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", csv.rows()},
                     {"vtk_series", c.output.vtk ? "vtk/balls.pvd" : ""}, {"vtk_snapshots", snapshots}};
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");

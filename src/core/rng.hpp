@@ -1,5 +1,6 @@
 #pragma once
 /// \file Seeded random numbers. Every random choice in crushlab takes an explicit seed.
+#include <cmath>
 #include <cstdint>
 
 namespace crushlab {
@@ -26,6 +27,21 @@ public:
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
     /// Uniform in [lo, hi).
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+    /// Standard normal deviate (Box–Muller on two uniforms; no cached second value, so the stream
+    /// position depends only on the number of calls).
+    double normal() {
+        const double u1 = 1.0 - uniform();  // (0, 1]
+        const double u2 = uniform();
+        return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+    }
+    /// Normal deviate of the given mean and standard deviation, redrawn until ≥ 0 (std 0: the mean).
+    double normal_non_negative(double mean, double std_dev) {
+        if (std_dev <= 0.0) return mean;
+        for (;;) {
+            const double v = mean + std_dev * normal();
+            if (v >= 0.0) return v;
+        }
+    }
     /// Uniform integer in [0, n), n > 0 (rejection sampling: exactly uniform).
     std::uint64_t below(std::uint64_t n) {
         const std::uint64_t limit = ~std::uint64_t{0} - (~std::uint64_t{0} % n);

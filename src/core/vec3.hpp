@@ -52,15 +52,45 @@ inline Vec3 rotate_minimal(const Vec3& v, const Vec3& from, const Vec3& to) {
     return v * c + cross(axis, v) + axis * (dot(axis, v) / (1.0 + c));
 }
 
-/// Carries a vector stored in a contact's tangent plane from one step's frame to the next:
-/// first the two bodies' mean incremental rotation mean_rotation [rad, axis·angle], then the minimal
-/// rotation taking that rotated old normal onto new_normal. Both rotations are exact, so the vector's
-/// magnitude is kept to rounding.
+/// The rotation that carries vectors stored in a contact's tangent plane from one step's frame to the
+/// next: first the two bodies' mean incremental rotation mean_rotation [rad, axis·angle], then the minimal
+/// rotation taking that rotated old normal onto new_normal. Both rotations are exact, so magnitudes are
+/// kept to rounding. Built once per contact per step and applied to each stored vector.
+class ContactFrameRotation {
+public:
+    ContactFrameRotation(const Vec3& old_normal, const Vec3& new_normal, const Vec3& mean_rotation) {
+        const double angle = norm(mean_rotation);
+        spin_ = angle > 0.0;
+        if (spin_) {
+            spin_axis_ = mean_rotation / angle;
+            spin_cos_ = std::cos(angle);
+            spin_sin_ = std::sin(angle);
+        }
+        const Vec3 spun_normal = spin(old_normal);
+        tilt_axis_ = cross(spun_normal, new_normal);  // |axis| = sin(tilt)
+        tilt_cos_ = dot(spun_normal, new_normal);
+        tilt_ = tilt_cos_ > -1.0 + 1e-15;
+    }
+    Vec3 operator()(const Vec3& v) const {
+        const Vec3 w = spin(v);
+        if (!tilt_) return w;
+        return w * tilt_cos_ + cross(tilt_axis_, w) + tilt_axis_ * (dot(tilt_axis_, w) / (1.0 + tilt_cos_));
+    }
+
+private:
+    Vec3 spin(const Vec3& v) const {
+        if (!spin_) return v;
+        return v * spin_cos_ + cross(spin_axis_, v) * spin_sin_ + spin_axis_ * (dot(spin_axis_, v) * (1.0 - spin_cos_));
+    }
+    bool spin_ = false, tilt_ = false;
+    Vec3 spin_axis_, tilt_axis_;
+    double spin_cos_ = 1.0, spin_sin_ = 0.0, tilt_cos_ = 1.0;
+};
+
+/// Carries one vector with a ContactFrameRotation (see there).
 inline Vec3 follow_contact_frame(const Vec3& v, const Vec3& old_normal, const Vec3& new_normal,
                                  const Vec3& mean_rotation) {
-    const Vec3 spun = rotate_by_vector(v, mean_rotation);
-    const Vec3 spun_normal = rotate_by_vector(old_normal, mean_rotation);
-    return rotate_minimal(spun, spun_normal, new_normal);
+    return ContactFrameRotation(old_normal, new_normal, mean_rotation)(v);
 }
 
 }  // namespace crushlab

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "core/parallel.hpp"
 #include "search/neighbour_search.hpp"
@@ -60,6 +61,7 @@ void Simulation::step() {
         std::fill(stress_free_pending_.begin(), stress_free_pending_.end(), 0);
     }
     compute_contact_forces();
+    compute_joint_forces(dt);
     compute_wall_forces();
     gather_forces();
     integrate(dt);
@@ -91,6 +93,7 @@ void Simulation::update_neighbours_if_needed() {
         const double s = skin();
         contacts_.rebuild(find_ball_pairs(balls_, s), balls_.id);
         wall_contacts_.rebuild(find_wall_pairs(balls_, walls_, s), balls_.id);
+        mark_joined_pairs();
         adjacency_.build(contacts_, balls_.size());
         wall_adjacency_.build(wall_contacts_, balls_.size());
         reference_positions_ = balls_.position;
@@ -150,6 +153,21 @@ double Simulation::critical_time_step_s() const {
                 kt += std::max(kn, ks);
                 kr += ks * (r + gap) * (r + gap);
             }
+        if (i + 1 < joint_adjacency_.offsets.size())
+            for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
+                const std::uint32_t k = joint_adjacency_.entries[e] >> 1;
+                if (!joints_.active[k]) continue;
+                // flat-joint.md §7: k_n·A for translation; k_n·πR̄⁴/4 + k_s·πR̄⁴/2 + k_s·A·ℓ² for rotation.
+                const double rj = joints_.radius_m[k];
+                const double area = std::numbers::pi * rj * rj;
+                const double kn = joints_.normal_stiffness[k];
+                const double ks = kn / joint_params_.stiffness_ratio;
+                const std::uint32_t other = (joints_.ball1[k] == self) ? joints_.ball2[k] : joints_.ball1[k];
+                const double gap = norm(balls_.position[other] - balls_.position[i]) - r - balls_.radius[other];
+                const double lever = r + 0.5 * gap;
+                kt += std::max(kn, ks) * area;
+                kr += kn * area * rj * rj / 4.0 + ks * area * rj * rj / 2.0 + ks * area * lever * lever;
+            }
         // A ball without contacts is given one nominal contact with a like ball.
         const double kn_nominal = linear_normal_stiffness(p, r, 2.0 * r);
         const double ks_nominal = kn_nominal / p.stiffness_ratio;
@@ -174,7 +192,7 @@ void Simulation::compute_contact_forces() {
         const double dist = norm(d);
         const double ri = b.radius[i], rj = b.radius[j];
         const double overlap = ri + rj - dist;
-        if (overlap <= 0.0 || dist == 0.0) {
+        if (overlap <= 0.0 || dist == 0.0 || contacts_.joined[k]) {
             contacts_.shear_force[k] = {};
             contacts_.force[k] = {};
             contacts_.moment1[k] = {};
@@ -275,6 +293,18 @@ void Simulation::gather_forces() {
             f += wall_contacts_.force[k];
             m += wall_contacts_.moment[k];
         }
+        if (i + 1 < joint_adjacency_.offsets.size())
+            for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
+                const std::uint32_t entry = joint_adjacency_.entries[e];
+                const std::uint32_t k = entry >> 1;
+                if (entry & 1u) {
+                    f += joints_.force[k];
+                    m += joints_.moment2[k];
+                } else {
+                    f -= joints_.force[k];
+                    m += joints_.moment1[k];
+                }
+            }
         balls_.force[i] = f;
         balls_.moment[i] = m;
     }
@@ -301,17 +331,16 @@ void Simulation::integrate(double dt) {
         }
         b.position[i] += b.velocity[i] * dt;
     }
-    // Exact rigid rotations: the pose from the start pose; velocity at the mid-step pose so that v·Δt is
-    // the step's chord to O(Δt³), matching the leap-frog half-step velocities of the other balls.
+    // Exact rigid rotations: the pose from the start pose, v = Ω × (x − p) and spin Ω at that pose, so
+    // that the next step's contact kinematics see no relative motion between balls turning together.
     const double t_new = time_ + dt;
     for (std::size_t r = 0; r < b.rotated.size(); ++r) {
         const std::uint32_t i = b.rotated[r];
         const RigidRotation& rot = b.rotations[r];
         const Vec3 omega = rot.axis * rot.rate_rad_per_s;
-        const Vec3 arm0 = rot.start_position_m - rot.point_m;
-        b.position[i] = rot.point_m + rotate_by_vector(arm0, omega * (t_new - rot.start_time_s));
-        const Vec3 mid = rotate_by_vector(arm0, omega * (t_new - 0.5 * dt - rot.start_time_s));
-        b.velocity[i] = cross(omega, mid);
+        const Vec3 arm = rotate_by_vector(rot.start_position_m - rot.point_m, omega * (t_new - rot.start_time_s));
+        b.position[i] = rot.point_m + arm;
+        b.velocity[i] = cross(omega, arm);
         b.spin[i] = omega;
     }
     times_.integrate += seconds_since(t0);
@@ -330,7 +359,8 @@ double Simulation::kinetic_energy_j() const {
 
 double Simulation::elastic_energy_j() const {
     return deterministic_sum(contacts_.size(), [&](std::size_t k) { return contacts_.energy[k]; }) +
-           deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; });
+           deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; }) +
+           joint_energy_j();
 }
 
 std::size_t Simulation::touching_contacts() const {

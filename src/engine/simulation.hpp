@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "contact/flat_joint.hpp"
 #include "contact/linear.hpp"
 #include "model/ball_store.hpp"
 #include "model/contact_table.hpp"
@@ -23,7 +24,17 @@ struct SimulationSettings {
 
 /// Time spent in each stage of the step [s], accumulated.
 struct StageTimes {
-    double neighbours = 0, contacts = 0, walls = 0, gather = 0, integrate = 0;
+    double neighbours = 0, contacts = 0, joints = 0, walls = 0, gather = 0, integrate = 0;
+};
+
+/// Running totals of the flat joints.
+struct JointCounts {
+    std::size_t installed = 0, bonded = 0, gapped = 0, slit = 0;  ///< at installation, by type
+    std::size_t deleted = 0;                                       ///< joints deleted so far
+    std::size_t bonded_elements = 0;                               ///< bonded elements left
+    std::size_t cracks_tension = 0, cracks_shear = 0;              ///< element breaks so far
+    double slip_work_j = 0;                                        ///< energy dissipated by element slip
+    double breakage_energy_j = 0;                                  ///< strain energy held by broken elements
 };
 
 /// The DEM engine. Owns balls, walls and contacts; a lab test or a runner composes it and drives the
@@ -64,6 +75,20 @@ public:
     /// Largest ball–ball overlap after the last step [m].
     double max_overlap_m() const;
 
+    /// Installs flat joints on every ball pair whose gap is ≤ p.installation_gap_m (stress-free; types by
+    /// a seeded shuffle, strengths optionally drawn per joint). Replaces any earlier joints; returns the
+    /// number installed. Pairs without a joint, and contacts that form later, use the linear model.
+    std::size_t install_flat_joints(const FlatJointParams& p);
+    const JointTable& joints() const { return joints_; }
+    JointTable& joints() { return joints_; }
+    const FlatJointParams& flat_joint_params() const { return joint_params_; }
+    const JointCounts& joint_counts() const { return joint_counts_; }
+    /// The element breaks of the last step, in (joint, element) order.
+    const std::vector<CrackEvent>& step_cracks() const { return step_cracks_; }
+    /// Elastic energy stored in the joints [J] (exact for bonded elements; for partly closed unbonded
+    /// elements the normal part is N²/(2·k_n·A_closed)).
+    double joint_energy_j() const;
+
     const BallContacts& ball_contacts() const { return contacts_; }
     const WallContacts& wall_contacts() const { return wall_contacts_; }
     std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
@@ -77,6 +102,8 @@ private:
     void update_neighbours_if_needed();
     void compute_contact_forces();
     void compute_wall_forces();
+    void compute_joint_forces(double dt);
+    void mark_joined_pairs();
     void gather_forces();
     void integrate(double dt);
     void move_walls(double dt);
@@ -87,7 +114,13 @@ private:
     std::vector<Wall> walls_;
     BallContacts contacts_;
     WallContacts wall_contacts_;
-    Adjacency adjacency_, wall_adjacency_;
+    Adjacency adjacency_, wall_adjacency_, joint_adjacency_;
+    JointTable joints_;
+    FlatJointParams joint_params_;
+    JointCounts joint_counts_;
+    std::vector<CrackEvent> step_cracks_;
+    std::vector<std::vector<CrackEvent>> thread_cracks_;
+    std::vector<std::uint8_t> joint_delete_;
     std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild
     std::vector<Vec3> wall_reference_points_;  ///< wall points at the last rebuild
     bool neighbours_valid_ = false;

@@ -17,6 +17,7 @@ Simulation build_simulation(const CaseConfig& c) {
         for (const BallSpec& b : cloud) sim.balls().add(b);
     }
     for (const Wall& w : c.walls) sim.add_wall(w);
+    if (c.flat_joint) sim.install_flat_joints(*c.flat_joint);
     return sim;
 }
 

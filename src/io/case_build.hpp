@@ -5,7 +5,8 @@
 
 namespace crushlab {
 
-/// Adds the case's explicit and generated balls and its walls to a new Simulation.
+/// Adds the case's explicit and generated balls and its walls to a new Simulation, and installs its flat
+/// joints on that initial scene.
 /// Throws InputError when the packing cannot be generated (region too small).
 Simulation build_simulation(const CaseConfig& c);
 

@@ -33,6 +33,32 @@ void read_linear(TableReader r, LinearParams& p) {
     r.finish();
 }
 
+FlatJointParams read_flat_joint(TableReader r) {
+    FlatJointParams p;
+    p.effective_modulus_pa = r.number("effective_modulus_pa", Range::positive());
+    p.stiffness_ratio = r.number("stiffness_ratio", Range::positive());
+    p.friction = r.number("friction", Range::non_negative());
+    p.bond_tensile_strength_pa = r.number("bond_tensile_strength_pa", Range::non_negative());
+    p.bond_cohesion_pa = r.number("bond_cohesion_pa", Range::non_negative());
+    p.bond_friction_angle_deg = r.number("bond_friction_angle_deg", Range::half_open(0.0, 90.0));
+    p.bond_tensile_strength_std_pa = r.number_or("bond_tensile_strength_std_pa", 0.0, Range::non_negative());
+    p.bond_cohesion_std_pa = r.number_or("bond_cohesion_std_pa", 0.0, Range::non_negative());
+    p.radius_multiplier = r.number_or("radius_multiplier", 1.0, {0.0, 1.0, true, false});
+    p.rings = static_cast<int>(r.integer_or("rings", 1, 1, 8));
+    p.sectors = static_cast<int>(r.integer_or("sectors", 3, 1, 16));
+    p.installation_gap_m = r.number("installation_gap_m", Range::non_negative());
+    p.bonded_fraction = r.number_or("bonded_fraction", 1.0, Range::closed(0.0, 1.0));
+    p.gapped_fraction = r.number_or("gapped_fraction", 0.0, Range::closed(0.0, 1.0));
+    if (p.bonded_fraction + p.gapped_fraction > 1.0 + 1e-12)
+        r.fail("gapped_fraction", r.node("gapped_fraction"), "bonded_fraction + gapped_fraction must be <= 1 (the rest are slit joints)");
+    p.gap_mean_m = r.number_or("gap_mean_m", 0.0, Range::non_negative());
+    p.gap_std_m = r.number_or("gap_std_m", 0.0, Range::non_negative());
+    p.deletion_gap_m = r.number_or("deletion_gap_m", p.installation_gap_m, Range::non_negative());
+    p.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    r.finish();
+    return p;
+}
+
 CloudSpec read_packing(TableReader r) {
     CloudSpec p;
     p.count = static_cast<std::size_t>(r.integer("balls", 1, 10'000'000));
@@ -128,14 +154,17 @@ void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& wall
     static const std::map<std::string, HistoryItem::Kind> plain = {
         {"step", HistoryItem::Kind::Step}, {"time", HistoryItem::Kind::Time},
         {"time_step", HistoryItem::Kind::TimeStep}, {"kinetic_energy", HistoryItem::Kind::KineticEnergy},
-        {"elastic_energy", HistoryItem::Kind::ElasticEnergy}, {"contacts", HistoryItem::Kind::Contacts}};
+        {"elastic_energy", HistoryItem::Kind::ElasticEnergy}, {"contacts", HistoryItem::Kind::Contacts},
+        {"cracks", HistoryItem::Kind::Cracks}, {"bonded_elements", HistoryItem::Kind::BondedElements},
+        {"joints_deleted", HistoryItem::Kind::JointsDeleted}};
     static const std::map<std::string, HistoryItem::Kind> wall_kinds = {
         {"wall_force", HistoryItem::Kind::WallForce}, {"wall_position", HistoryItem::Kind::WallPosition}};
     static const std::map<std::string, HistoryItem::Kind> ball_kinds = {
         {"ball_contact_force", HistoryItem::Kind::BallContactForce},
         {"ball_position", HistoryItem::Kind::BallPosition}, {"ball_velocity", HistoryItem::Kind::BallVelocity}};
     const std::string allowed =
-        "step, time, time_step, kinetic_energy, elastic_energy, contacts, wall_force:<wall name>, "
+        "step, time, time_step, kinetic_energy, elastic_energy, contacts, cracks, bonded_elements, joints_deleted, "
+        "wall_force:<wall name>, "
         "wall_position:<wall name>, ball_contact_force:<ball id>, ball_position:<ball id>, ball_velocity:<ball id>";
     for (const std::string& item : items) {
         HistoryItem h;
@@ -169,6 +198,9 @@ void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& wall
     c.output.history_every_steps = static_cast<std::uint64_t>(r.integer_or("history_every_steps", 100, 1, std::int64_t{1} << 50));
     c.output.vtk_every_steps = static_cast<std::uint64_t>(r.integer_or("vtk_every_steps", 0, 0, std::int64_t{1} << 50));
     c.output.vtk = r.boolean_or("vtk", true);
+    c.output.load_wall = r.string_or("load_wall", "");
+    if (!c.output.load_wall.empty() && !walls.count(c.output.load_wall))
+        r.fail("load_wall", r.node("load_wall"), "names wall '" + c.output.load_wall + "', which the case does not define");
     r.finish();
 }
 
@@ -189,9 +221,15 @@ CaseConfig parse_case(const std::string& text, const std::string& path) {
     const toml::table* sim = r.table("simulation");
     if (!sim) r.fail("simulation", nullptr, "is required: a [simulation] table with 'steps' or 'duration_s'");
     read_simulation(TableReader(*sim, path, "simulation"), c);
+    if (const toml::table* fj = r.table("flat_joint")) {
+        c.flat_joint = read_flat_joint(TableReader(*fj, path, "flat_joint"));
+        // The unbonded contacts default to the flat joint's E*, κ*, μ (as in the paper).
+        c.settings.linear = {c.flat_joint->effective_modulus_pa, c.flat_joint->stiffness_ratio, c.flat_joint->friction};
+    }
     const toml::table* linear = r.table("linear");
-    if (!linear) r.fail("linear", nullptr, "is required: a [linear] table with at least 'effective_modulus_pa'");
-    read_linear(TableReader(*linear, path, "linear"), c.settings.linear);
+    if (!linear && !c.flat_joint)
+        r.fail("linear", nullptr, "is required without [flat_joint]: a [linear] table with at least 'effective_modulus_pa'");
+    if (linear) read_linear(TableReader(*linear, path, "linear"), c.settings.linear);
 
     std::set<std::uint64_t> ids;
     std::uint64_t max_id = 0;

@@ -16,7 +16,7 @@ namespace crushlab {
 /// One history column group requested by the case.
 struct HistoryItem {
     enum class Kind { Step, Time, TimeStep, KineticEnergy, ElasticEnergy, Contacts, WallForce, WallPosition,
-                      BallContactForce, BallPosition, BallVelocity };
+                      BallContactForce, BallPosition, BallVelocity, Cracks, BondedElements, JointsDeleted };
     Kind kind = Kind::Step;
     std::string wall;         ///< wall name, for the wall kinds
     std::uint64_t ball = 0;   ///< ball id, for the ball kinds
@@ -34,6 +34,7 @@ struct OutputSpec {
     std::uint64_t history_every_steps = 100;
     std::uint64_t vtk_every_steps = 0;     ///< 0: first and last state only
     bool vtk = true;
+    std::string load_wall;                 ///< wall whose force and displacement each crack event records
 };
 
 /// A validated case.
@@ -44,6 +45,7 @@ struct CaseConfig {
     std::optional<CloudSpec> packing;      ///< generated balls, if any
     std::vector<BallSpec> balls;           ///< explicit balls
     std::vector<Wall> walls;
+    std::optional<FlatJointParams> flat_joint;  ///< installed on the initial scene, if given
     StopSpec stop;
     OutputSpec output;
 };

@@ -43,6 +43,7 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     shear_force = std::move(new_shear);
     normal = std::move(new_normal);
     touching = std::move(new_touching);
+    joined.assign(n, 0);
     force.assign(n, {});
     moment1.assign(n, {});
     moment2.assign(n, {});
@@ -78,21 +79,24 @@ void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::ve
     energy.assign(n, 0.0);
 }
 
-void Adjacency::build(const BallContacts& c, std::size_t ball_count) {
+void Adjacency::build(const BallContacts& c, std::size_t ball_count) { build(c.ball1, c.ball2, ball_count); }
+
+void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
+                      std::size_t ball_count) {
     offsets.assign(ball_count + 1, 0);
-    for (std::size_t k = 0; k < c.size(); ++k) {
-        ++offsets[c.ball1[k] + 1];
-        ++offsets[c.ball2[k] + 1];
+    for (std::size_t k = 0; k < first.size(); ++k) {
+        ++offsets[first[k] + 1];
+        ++offsets[second[k] + 1];
     }
     for (std::size_t i = 0; i < ball_count; ++i) offsets[i + 1] += offsets[i];
     entries.resize(offsets[ball_count]);
     std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-    // Contacts are sorted by (id1, id2): a ball's entries as ball2 (partners of smaller id, in id
-    // order) all come before its entries as ball1 (partners of larger id, in id order).
-    for (std::size_t k = 0; k < c.size(); ++k) {
+    // Pairs are sorted by (id1, id2): a ball's entries as second (partners of smaller id, in id
+    // order) all come before its entries as first (partners of larger id, in id order).
+    for (std::size_t k = 0; k < first.size(); ++k) {
         const auto idx = static_cast<std::uint32_t>(k);
-        entries[fill[c.ball1[k]]++] = idx << 1;
-        entries[fill[c.ball2[k]]++] = (idx << 1) | 1u;
+        entries[fill[first[k]]++] = idx << 1;
+        entries[fill[second[k]]++] = (idx << 1) | 1u;
     }
 }
 

@@ -21,6 +21,7 @@ struct BallContacts {
     std::vector<Vec3> moment1, moment2;       ///< moments on ball1, ball2 about their centres [N·m]
     std::vector<double> energy;               ///< elastic energy stored in the contact [J]
     std::vector<std::uint8_t> touching;       ///< 1 when in contact this step
+    std::vector<std::uint8_t> joined;         ///< 1 when an active flat joint holds the pair (linear law skipped)
 
     std::size_t size() const { return ball1.size(); }
     /// Replaces the entries by new_pairs (sorted like the table), carrying the state of every pair that
@@ -52,6 +53,9 @@ struct Adjacency {
     void build(const BallContacts& contacts, std::size_t ball_count);
     /// Builds it for wall contacts: entries are plain wall-contact indices in wall order.
     void build(const WallContacts& contacts, std::size_t ball_count);
+    /// Builds it for pairs given as two index arrays sorted by the ordered id pair (flat joints).
+    void build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
+               std::size_t ball_count);
 };
 
 }  // namespace crushlab

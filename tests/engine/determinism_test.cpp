@@ -45,5 +45,56 @@ TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalPositions) {
     EXPECT_EQ(one.walls()[4].force_n, two.walls()[4].force_n);
 }
 
+/// A bonded random packing squeezed by the box's top wall until joints break in tension and shear.
+std::vector<CrackEvent> bonded_packing_cracks(const std::vector<BallSpec>& packing, double side) {
+    SimulationSettings s;
+    s.damping = 0.7;
+    Simulation sim(s);
+    for (const BallSpec& b : packing) sim.balls().add(b);
+    std::vector<Wall> walls = box_walls({}, {side, side, side});
+    walls[5].velocity_m_per_s = {0, 0, -0.5};
+    for (const Wall& w : walls) sim.add_wall(w);
+    FlatJointParams p;
+    p.effective_modulus_pa = 1e8;
+    p.stiffness_ratio = 2.0;
+    p.friction = 0.5;
+    p.bond_tensile_strength_pa = 2e5;
+    p.bond_cohesion_pa = 4e5;
+    p.bond_friction_angle_deg = 30;
+    p.installation_gap_m = 0.2e-3;
+    p.bond_tensile_strength_std_pa = 0.5e5;
+    sim.settings().linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
+    sim.install_flat_joints(p);
+    std::vector<CrackEvent> log;
+    for (int k = 0; k < 4000; ++k) {
+        sim.step();
+        log.insert(log.end(), sim.step_cracks().begin(), sim.step_cracks().end());
+    }
+    return log;
+}
+
+bool same(const CrackEvent& a, const CrackEvent& b) {
+    return a.step == b.step && a.time_s == b.time_s && a.joint == b.joint && a.ball1 == b.ball1 && a.ball2 == b.ball2 &&
+           a.element == b.element && a.mode == b.mode && a.position_m == b.position_m && a.normal == b.normal &&
+           a.sigma_pa == b.sigma_pa && a.tau_pa == b.tau_pa && a.energy_j == b.energy_j;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalCrackLogs) {
+    double side = 0.0;
+    const std::vector<BallSpec> packing = dense_packing(800, 1.0e-3, 1.6e-3, 0.37, 3, side);
+    set_thread_count(1);
+    const std::vector<CrackEvent> one = bonded_packing_cracks(packing, side);
+    set_thread_count(2);
+    const std::vector<CrackEvent> two = bonded_packing_cracks(packing, side);
+    std::size_t tension = 0, shear = 0;
+    for (const CrackEvent& e : one) (e.mode == CrackMode::Tension ? tension : shear)++;
+    ASSERT_GT(tension, 10u);
+    ASSERT_GT(shear, 10u);
+    ASSERT_EQ(one.size(), two.size());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < one.size(); ++k) differing += !same(one[k], two[k]);
+    EXPECT_EQ(differing, 0u);
+}
+
 }  // namespace
 }  // namespace crushlab

@@ -1,0 +1,131 @@
+#pragma once
+/// \file The flat-joint bonded contact model (docs/flat-joint.md): parameters, the per-joint state as
+/// flat arrays, and the force law of one joint for one step.
+#include <cstdint>
+#include <vector>
+
+#include "contact/flat_joint_geometry.hpp"
+#include "core/vec3.hpp"
+
+namespace crushlab {
+
+/// How a joint was installed (PFC: B, G, S).
+enum class JointType : std::uint8_t { Bonded = 0, Gapped = 1, Slit = 2 };
+/// The state of one interface element.
+enum class ElementState : std::uint8_t { Bonded = 0, BrokenTension = 1, BrokenShear = 2, Unbonded = 3 };
+/// How a bonded element broke.
+enum class CrackMode : std::uint8_t { Tension = 0, Shear = 1 };
+
+/// Parameters of the flat-joint material (names as in the case file).
+struct FlatJointParams {
+    double effective_modulus_pa = 1e9;        ///< E* [Pa]: k_n = E*/(R1 + R2) per unit area
+    double stiffness_ratio = 2.0;             ///< κ* = k_n/k_s
+    double friction = 0.5;                    ///< μ of unbonded elements
+    double bond_tensile_strength_pa = 0.0;    ///< σ_c [Pa] ≥ 0
+    double bond_cohesion_pa = 0.0;            ///< c [Pa] ≥ 0
+    double bond_friction_angle_deg = 0.0;     ///< φ [deg] in [0, 90)
+    double bond_tensile_strength_std_pa = 0;  ///< standard deviation of σ_c over joints [Pa]
+    double bond_cohesion_std_pa = 0;          ///< standard deviation of c over joints [Pa]
+    double radius_multiplier = 1.0;           ///< λ: R̄ = λ·min(R1, R2)
+    int rings = 1;                            ///< N_r
+    int sectors = 3;                          ///< N_α
+    double installation_gap_m = 0.0;          ///< g_i: pairs with gap ≤ g_i get a joint [m]
+    double bonded_fraction = 1.0;             ///< φ_B
+    double gapped_fraction = 0.0;             ///< φ_G (slit: 1 − φ_B − φ_G)
+    double gap_mean_m = 0.0;                  ///< mean initial gap g_0 of gapped joints [m]
+    double gap_std_m = 0.0;                   ///< its standard deviation [m]
+    double deletion_gap_m = -1.0;             ///< opening g_s − g_0 that deletes a fully broken joint; < 0: g_i
+    std::uint64_t seed = 1;                   ///< seed of types and strengths
+};
+
+/// One element break, as logged in cracks.csv.
+struct CrackEvent {
+    std::uint64_t step = 0;        ///< step in which it broke
+    double time_s = 0;             ///< time at the start of that step [s]
+    std::uint32_t joint = 0;       ///< joint index (stable for the run)
+    std::uint64_t ball1 = 0, ball2 = 0;  ///< ball ids
+    std::uint16_t element = 0;     ///< element index (ring·N_α + sector)
+    CrackMode mode = CrackMode::Tension;
+    Vec3 position_m;               ///< element centroid [m]
+    Vec3 normal;                   ///< joint normal
+    double size_m = 0;             ///< diameter of a disk of the element's area [m]
+    double sigma_pa = 0;           ///< element normal stress at breakage, tension-positive [Pa]
+    double tau_pa = 0;             ///< element shear stress at breakage [Pa]
+    double energy_j = 0;           ///< strain energy the element held when it broke [J]
+};
+
+/// All flat joints of a simulation as flat arrays; element data joint-major (joint·E + element).
+struct JointTable {
+    int elements_per_joint = 0;
+    std::vector<FlatJointElement> unit_elements;  ///< the element layout of a unit-radius interface
+
+    std::vector<std::uint32_t> ball1, ball2;   ///< ball indices, id(ball1) < id(ball2)
+    std::vector<JointType> type;
+    std::vector<std::uint8_t> active;          ///< 0 once deleted
+    std::vector<double> radius_m;              ///< interface radius R̄ [m]
+    std::vector<double> normal_stiffness;      ///< k_n per unit area [Pa/m]
+    std::vector<double> initial_gap_m;         ///< g_0 [m]
+    std::vector<double> surface_gap_m;         ///< g_s [m], > 0 open
+    std::vector<Vec3> bend_rad;                ///< θ_b, in the contact plane [rad]
+    std::vector<Vec3> shear_displacement_m;    ///< accumulated relative shear displacement δ_s [m]
+    std::vector<Vec3> axis1;                   ///< t1, the elements' angular origin
+    std::vector<Vec3> normal;                  ///< unit normal from ball1 to ball2 (last step)
+    std::vector<double> tensile_strength_pa;   ///< σ_c of this joint
+    std::vector<double> cohesion_pa;           ///< c of this joint
+    std::vector<double> tan_friction_angle;    ///< tan φ of this joint
+    std::vector<std::uint16_t> bonded_elements;  ///< bonded elements left
+
+    std::vector<ElementState> element_state;
+    std::vector<Vec3> element_shear_n;         ///< shear force of each element on ball2 [N]
+    std::vector<double> element_normal_n;      ///< normal force of each element, tension-positive [N]
+    std::vector<double> element_moment_x, element_moment_y;  ///< k_n∫g·x dA, k_n∫g·y dA [N·m] (t1, t2)
+
+    // Per-step results:
+    std::vector<Vec3> force;                   ///< force on ball2 [N] (ball1 gets −force)
+    std::vector<Vec3> moment1, moment2;        ///< moments on ball1, ball2 about their centres [N·m]
+
+    std::size_t size() const { return ball1.size(); }
+    std::size_t element(std::size_t joint, int e) const {
+        return joint * static_cast<std::size_t>(elements_per_joint) + static_cast<std::size_t>(e);
+    }
+    /// Appends a stress-free joint; element states follow the type.
+    void add(std::uint32_t b1, std::uint32_t b2, JointType t, double radius, double kn, double g0,
+             const Vec3& n, double sigma_c, double cohesion, double tan_phi);
+};
+
+/// The kinematics of one joint for one step (from the engine).
+struct JointKinematics {
+    Vec3 normal;             ///< current unit normal from ball1 to ball2
+    Vec3 contact_point_m;    ///< x_c
+    Vec3 shear_increment_m;  ///< Δδ_s, relative tangential displacement of 2 w.r.t. 1 at x_c
+    double normal_increment_m;  ///< Δδ_n
+    Vec3 bend_increment_rad;    ///< Δθ_b (in the plane)
+    double twist_increment_rad; ///< Δθ_t
+    Vec3 mean_rotation_rad;     ///< ½(ω1 + ω2)·Δt
+};
+
+/// What one joint step reports back to the engine.
+struct JointStepResult {
+    int breaks = 0;           ///< elements broken this step (events appended)
+    bool delete_joint = false;  ///< the joint met a deletion rule this step
+    double slip_work_j = 0;   ///< energy dissipated by element slip this step [J]
+};
+
+/// Advances joint k by one step: objectivity rotation, increments, element forces, breakage (tension
+/// first, then shear), deletion rules. Writes the joint's force and moment about x_c into the table's
+/// per-step slots (as force on ball2 and moment on ball2 about x_c in moment2; the engine converts to ball
+/// centres) and appends one CrackEvent per break to events (joint, element, mode, position, normal, size,
+/// σ, τ, energy filled; step, time and ball ids are the caller's). Never allocates beyond events, never
+/// throws.
+JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinematics& kin,
+                                const FlatJointParams& p, std::vector<CrackEvent>& events);
+
+/// ∫(g_s + a·x + c·y)² dA over a unit-radius element (a, c: slopes scaled by R̄); a bonded element's
+/// normal strain energy is ½·k_n·R̄²·this.
+double flat_joint_gap_squared_integral(double g_s, double a, double c, const FlatJointElement& e);
+
+/// The deterministic in-plane axis t1 of a normal n: the coordinate axis least aligned with n,
+/// projected onto the plane and normalised.
+Vec3 joint_axis_for(const Vec3& n);
+
+}  // namespace crushlab

@@ -1,0 +1,54 @@
+#pragma once
+/// \file Geometry of a flat-joint interface (flat-joint.md §1): its elements (annular sectors) and the
+/// exact integrals of the linear gap field over an element, whole (bonded elements) or over its closed
+/// part only (unbonded, compression-only elements, §3).
+///
+/// Frame: the interface lies in the contact plane, centred on the contact point; x is along t1, y along
+/// t2 (t1 × t2 = n), both in metres. Angles are measured from t1 towards t2. The gap field is
+/// g(x, y) = g_s + a·x + c·y [m], g > 0 open, g < 0 closed; with θ_b = θ1·t1 + θ2·t2 (§2),
+/// a = −θ2 and c = θ1.
+#include <vector>
+
+namespace crushlab {
+
+/// One element of a flat-joint interface: the annular sector r_in ≤ ρ ≤ r_out,
+/// angle_lo ≤ α ≤ angle_hi, with half-angle h = (angle_hi − angle_lo)/2 = π/N_α.
+struct FlatJointElement {
+    double r_in_m = 0.0, r_out_m = 0.0;            ///< ring radii [m], 0 ≤ r_in < r_out
+    double angle_lo_rad = 0.0, angle_hi_rad = 0.0; ///< sector angles from t1 towards t2 [rad]
+    double area_m2 = 0.0;                          ///< A_e = h (r_out² − r_in²) [m²]
+    double centroid_radius_m = 0.0;                ///< ρ_e = (2/3)(r_out³ − r_in³)/(r_out² − r_in²)·sin h/h [m]
+    double centroid_x_m = 0.0, centroid_y_m = 0.0; ///< centroid in the (t1, t2) plane, at the mid-angle [m]
+    double i_uu_m4 = 0.0;  ///< ∫(u − ρ_e)² dA about its own centroid, u radial along the mid-angle [m⁴]
+    double i_ww_m4 = 0.0;  ///< ∫w² dA, w tangential (u × w = n) [m⁴]
+};
+
+/// The elements of an interface of radius radius_m [m] > 0 cut into rings ≥ 1 rings of equal width and
+/// sectors ≥ 1 equal sectors. Element e = ring·sectors + sector; ring 0 is innermost (r_in = 0), sector j
+/// spans [j·2h, (j+1)·2h), h = π/sectors. sectors = 1 gives full rings (h = π, centroid at the centre).
+/// Throws std::invalid_argument on a bad argument (set-up code, not the hot loop).
+std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, int sectors);
+
+/// Integrals of the gap field over (part of) one element. With k_n [Pa/m] they give the element's
+/// normal force k_n·gap_area (tension-positive) and its moments about the interface centre.
+struct ClosedGapIntegral {
+    double gap_area_m3 = 0.0;      ///< ∫ min(g, 0) dA [m³] (≤ 0); full_gap_integral: ∫ g dA, any sign
+    double gap_moment_x_m4 = 0.0;  ///< ∫ min(g, 0)·x dA [m⁴] (x along t1); full: ∫ g·x dA
+    double gap_moment_y_m4 = 0.0;  ///< ∫ min(g, 0)·y dA [m⁴] (y along t2); full: ∫ g·y dA
+    double closed_area_m2 = 0.0;   ///< area where g < 0 [m²]; full_gap_integral: A_e
+};
+
+/// Exact compression-only integral over element e of the gap g = g_s + a·x + c·y (g_s [m] the gap at the
+/// interface centre, a and c [m/m] its in-plane gradient): only the closed part (g < 0) counts. Closed
+/// form (no quadrature), accurate to rounding, about 1e-15 of the fully closed element's scale
+/// A_e·r_out·|∇g|; correct for a uniform gap, g_s = 0, hinge lines through or tangent to the element,
+/// sector boundaries on the zero line, full rings (N_α = 1) and the innermost ring (r_in = 0).
+/// Never allocates, throws or logs; NaN input gives NaN output.
+ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept;
+
+/// Integral of the same gap over the whole element (bonded elements, both signs carry load):
+/// ∫g dA = A_e·g(centroid), ∫g·x dA, ∫g·y dA from the element's own moments and the parallel-axis terms;
+/// closed_area_m2 = A_e. Never allocates, throws or logs.
+ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept;
+
+}  // namespace crushlab

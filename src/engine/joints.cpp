@@ -1,0 +1,185 @@
+// The flat-joint part of Simulation: installation, the per-step joint forces, crack events, deletion.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <omp.h>
+
+#include "core/parallel.hpp"
+#include "core/rng.hpp"
+#include "engine/simulation.hpp"
+#include "search/neighbour_search.hpp"
+
+namespace crushlab {
+
+std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
+    joint_params_ = p;
+    joints_ = JointTable{};
+    joints_.elements_per_joint = p.rings * p.sectors;
+    joints_.unit_elements = flat_joint_elements(1.0, p.rings, p.sectors);
+    joint_counts_ = JointCounts{};
+
+    // Every pair with gap g_c ≤ g_i, overlapping ones included, in (id1, id2) order.
+    const double g_i = p.installation_gap_m;
+    std::vector<BallPair> pairs;
+    for (const BallPair& pair : find_ball_pairs(balls_, g_i + 1e-12 * (1.0 + g_i))) {
+        const double gap = norm(balls_.position[pair.second] - balls_.position[pair.first]) -
+                           balls_.radius[pair.first] - balls_.radius[pair.second];
+        if (gap <= g_i) pairs.push_back(pair);
+    }
+    // Types by a seeded shuffle of the exact counts; then the per-joint draws, in joint order.
+    Rng rng(p.seed);
+    const std::size_t n = pairs.size();
+    const auto bonded = static_cast<std::size_t>(std::llround(p.bonded_fraction * static_cast<double>(n)));
+    const auto gapped = std::min(n - bonded, static_cast<std::size_t>(std::llround(p.gapped_fraction * static_cast<double>(n))));
+    std::vector<JointType> types(n, JointType::Slit);
+    std::fill(types.begin(), types.begin() + static_cast<std::ptrdiff_t>(bonded), JointType::Bonded);
+    std::fill(types.begin() + static_cast<std::ptrdiff_t>(bonded), types.begin() + static_cast<std::ptrdiff_t>(bonded + gapped),
+              JointType::Gapped);
+    for (std::size_t k = n; k > 1; --k) std::swap(types[k - 1], types[rng.below(k)]);  // Fisher–Yates
+    const double tan_phi = std::tan(p.bond_friction_angle_deg * std::numbers::pi / 180.0);
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto [i, j] = pairs[k];
+        const double ri = balls_.radius[i], rj = balls_.radius[j];
+        const double sigma_c = rng.normal_non_negative(p.bond_tensile_strength_pa, p.bond_tensile_strength_std_pa);
+        const double cohesion = rng.normal_non_negative(p.bond_cohesion_pa, p.bond_cohesion_std_pa);
+        const double g0 = types[k] == JointType::Gapped ? rng.normal_non_negative(p.gap_mean_m, p.gap_std_m) : 0.0;
+        const Vec3 normal = normalized(balls_.position[j] - balls_.position[i]);
+        joints_.add(i, j, types[k], p.radius_multiplier * std::min(ri, rj), p.effective_modulus_pa / (ri + rj), g0,
+                    normal, sigma_c, cohesion, tan_phi);
+    }
+    joint_counts_.installed = n;
+    joint_counts_.bonded = bonded;
+    joint_counts_.gapped = gapped;
+    joint_counts_.slit = n - bonded - gapped;
+    joint_counts_.bonded_elements = bonded * static_cast<std::size_t>(joints_.elements_per_joint);
+    joint_delete_.assign(n, 0);
+    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size());
+    neighbours_valid_ = false;
+    if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;
+    return n;
+}
+
+void Simulation::mark_joined_pairs() {
+    // Both lists are sorted by the ordered id pair: one merge marks the pairs an active joint holds.
+    const auto& ids = balls_.id;
+    std::size_t j = 0;
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+        const auto key = std::make_pair(ids[contacts_.ball1[k]], ids[contacts_.ball2[k]]);
+        while (j < joints_.size() && std::make_pair(ids[joints_.ball1[j]], ids[joints_.ball2[j]]) < key) ++j;
+        contacts_.joined[k] = j < joints_.size() && joints_.active[j] &&
+                              std::make_pair(ids[joints_.ball1[j]], ids[joints_.ball2[j]]) == key;
+    }
+}
+
+void Simulation::compute_joint_forces(double dt) {
+    step_cracks_.clear();
+    const std::size_t m = joints_.size();
+    if (m == 0) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const BallStore& b = balls_;
+    const int threads = thread_count();
+    thread_cracks_.resize(static_cast<std::size_t>(threads));
+    for (auto& v : thread_cracks_) v.clear();
+    double slip = 0.0;
+    std::vector<double> slip_parts((m + kReductionBlock - 1) / kReductionBlock, 0.0);
+#pragma omp parallel num_threads(threads)
+    {
+        std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+        for (std::size_t block = 0; block < slip_parts.size(); ++block) {
+            double block_slip = 0.0;
+            const std::size_t end = std::min(m, (block + 1) * kReductionBlock);
+            for (std::size_t k = block * kReductionBlock; k < end; ++k) {
+                if (!joints_.active[k]) continue;
+                const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
+                const Vec3 d = b.position[j] - b.position[i];
+                const double dist = norm(d);
+                const Vec3 n = dist > 0.0 ? d / dist : joints_.normal[k];
+                const double gap = dist - b.radius[i] - b.radius[j];
+                const Vec3 xc = b.position[i] + n * (b.radius[i] + 0.5 * gap);
+                const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
+                                  (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
+                const Vec3 step_disp = vrel * dt;
+                const double dn = dot(step_disp, n);
+                const Vec3 rotation = (b.spin[j] - b.spin[i]) * dt;
+                const double twist = dot(rotation, n);
+                const JointKinematics kin{n, xc, step_disp - n * dn, dn, rotation - n * twist, twist,
+                                          (b.spin[i] + b.spin[j]) * (0.5 * dt)};
+                const std::size_t before = events.size();
+                const JointStepResult r = flat_joint_step(joints_, k, kin, joint_params_, events);
+                for (std::size_t e = before; e < events.size(); ++e) {
+                    events[e].ball1 = b.id[i];
+                    events[e].ball2 = b.id[j];
+                }
+                block_slip += r.slip_work_j;
+                joint_delete_[k] = r.delete_joint;
+                const Vec3& f = joints_.force[k];
+                const Vec3 m_xc = joints_.moment2[k];
+                joints_.moment2[k] = m_xc + cross(xc - b.position[j], f);
+                joints_.moment1[k] = -m_xc + cross(xc - b.position[i], -f);
+            }
+            slip_parts[block] = block_slip;
+        }
+    }
+    for (double s_part : slip_parts) slip += s_part;
+    joint_counts_.slip_work_j += slip;
+    // Merge the events in (joint, element) order: the same log for any thread count.
+    for (const auto& v : thread_cracks_) step_cracks_.insert(step_cracks_.end(), v.begin(), v.end());
+    std::sort(step_cracks_.begin(), step_cracks_.end(), [](const CrackEvent& x, const CrackEvent& y) {
+        return x.joint < y.joint || (x.joint == y.joint && x.element < y.element);
+    });
+    for (CrackEvent& ev : step_cracks_) {
+        ev.step = step_;
+        ev.time_s = time_;
+        (ev.mode == CrackMode::Tension ? joint_counts_.cracks_tension : joint_counts_.cracks_shear)++;
+        --joint_counts_.bonded_elements;
+        joint_counts_.breakage_energy_j += ev.energy_j;
+    }
+    // Deletions (serial, in joint order): the pair falls back to the linear model from the next step.
+    for (std::size_t k = 0; k < m; ++k) {
+        if (!joint_delete_[k] || !joints_.active[k]) continue;
+        joints_.active[k] = 0;
+        joints_.force[k] = {};
+        joints_.moment1[k] = {};
+        joints_.moment2[k] = {};
+        joint_counts_.bonded_elements -= joints_.bonded_elements[k];
+        ++joint_counts_.deleted;
+        neighbours_valid_ = false;
+    }
+    times_.joints += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double Simulation::joint_energy_j() const {
+    const JointTable& t = joints_;
+    if (t.size() == 0) return 0.0;
+    return deterministic_sum(t.size(), [&](std::size_t k) {
+        if (!t.active[k]) return 0.0;
+        const double radius = t.radius_m[k];
+        const double kn = t.normal_stiffness[k];
+        const double ks = kn / joint_params_.stiffness_ratio;
+        const Vec3 slope = cross(t.normal[k], t.bend_rad[k]);
+        const Vec3 t2 = cross(t.normal[k], t.axis1[k]);
+        const double a = dot(slope, t.axis1[k]) * radius, c = dot(slope, t2) * radius;
+        double energy = 0.0;
+        for (int e = 0; e < t.elements_per_joint; ++e) {
+            const std::size_t slot = t.element(k, e);
+            const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
+            const double area = u.area_m2 * radius * radius;
+            energy += 0.5 * norm2(t.element_shear_n[slot]) / (ks * area);
+            const double closed = t.element_state[slot] == ElementState::Bonded
+                                      ? u.area_m2
+                                      : closed_gap_integral(t.surface_gap_m[k], a, c, u).closed_area_m2;
+            if (closed >= u.area_m2 * (1.0 - 1e-14)) {  // bonded, or unbonded and fully closed: exact
+                energy += 0.5 * kn * radius * radius * flat_joint_gap_squared_integral(t.surface_gap_m[k], a, c, u);
+            } else if (closed > 0.0) {
+                const double nf = t.element_normal_n[slot];
+                energy += 0.5 * nf * nf / (kn * closed * radius * radius);
+            }
+        }
+        return energy;
+    });
+}
+
+}  // namespace crushlab

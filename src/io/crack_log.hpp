@@ -1,0 +1,33 @@
+#pragma once
+/// \file cracks.csv: one row per element break, streamed as the run goes.
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "contact/flat_joint.hpp"
+
+namespace crushlab {
+
+/// The lab-test load when a crack formed (the load wall's normal force and displacement).
+struct CrackLoad {
+    double force_n = 0.0;         ///< normal force on the load wall, compression-positive [N]
+    double displacement_m = 0.0;  ///< its displacement along its normal since the start [m]
+};
+
+class CrackLogWriter {
+public:
+    explicit CrackLogWriter(const std::string& path);
+    /// Appends the events (in the order given) with the current load.
+    void write(const std::vector<CrackEvent>& events, const CrackLoad& load);
+    void flush() { out_.flush(); }
+    std::size_t rows() const { return rows_; }
+
+    /// The header line (without newline), for readers and tests.
+    static const char* header();
+
+private:
+    std::ofstream out_;
+    std::size_t rows_ = 0;
+};
+
+}  // namespace crushlab
