@@ -52,6 +52,7 @@ public:
                     break;
                 }
                 case HistoryItem::Kind::BallContactForce:
+                case HistoryItem::Kind::BallContactMoment:
                 case HistoryItem::Kind::BallPosition:
                 case HistoryItem::Kind::BallVelocity: {
                     const std::size_t i = *sim.balls().index_of(h.ball);
@@ -60,6 +61,8 @@ public:
                         const std::string axis(1, "xyz"[k]);
                         if (h.kind == HistoryItem::Kind::BallContactForce)
                             add(base + "contact_force_" + axis + "_n", [i, k](const Simulation& s) { return s.balls().force[i][k]; });
+                        else if (h.kind == HistoryItem::Kind::BallContactMoment)
+                            add(base + "contact_moment_" + axis + "_n_m", [i, k](const Simulation& s) { return s.balls().moment[i][k]; });
                         else if (h.kind == HistoryItem::Kind::BallPosition)
                             add(base + "position_" + axis + "_m", [i, k](const Simulation& s) { return s.balls().position[i][k]; });
                         else

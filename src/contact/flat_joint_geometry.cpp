@@ -131,7 +131,7 @@ ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJo
 // q = −x sin φ + y cos φ, θ = α − φ, so g = g_s + b·p = g_s + b·ρ·cos θ (the polar s(α) = b cos(α − φ)).
 // The zero line is p = −d, d = g_s/b (the signed distance from the centre to the hinge line); the closed
 // side is p < −d. On the circle of radius r the gap is closed for |θ| > θ_r = acos(−d/r) (clamped to
-// [0, π], so θ_r = 0 when the whole circle is closed and π when it is open). With t1 = min(θ_in, θ_out)
+// [0, π], so θ_r = 0 when the whole circle is closed and π when it is open; computed as atan2). With t1 = min(θ_in, θ_out)
 // and t2 = max(θ_in, θ_out), along each ray the closed part of [r_in, r_out] is
 //   |θ| < t1: empty;
 //   t1 ≤ |θ| < t2: [ρ*, r_out] if d > 0, [r_in, ρ*] if d < 0, ρ* = −d/cos θ on the hinge line;
@@ -160,15 +160,17 @@ ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const Flat
     const double cos_phi = a / b, sin_phi = c / b;
     const double phi = std::atan2(c, a);
 
-    const double th_out = std::acos(std::clamp(-d / r_out, -1.0, 1.0));
+    // |q| of the hinge line's points on the two circles (0 where the line misses the circle), and the
+    // angles θ_r = acos(−d/r) of those points, taken as atan2(q_r, −d): well conditioned also where the
+    // line is nearly tangent (acos would lose half the digits there, and the arcs' ends would no longer
+    // meet the line's end points).
+    // (std::max(0.0, x) gives +0 for x = −0, e.g. an underflowed −d², so that atan2 sees q ≥ +0.)
+    const double q_out = std::sqrt(std::max(0.0, (r_out - d) * (r_out + d)));
+    const double q_in = std::sqrt(std::max(0.0, (r_in - d) * (r_in + d)));
+    const double th_out = std::atan2(q_out, -d);
     double th_in = 0.5 * pi;  // r_in = 0, d = 0: closed for |θ| > π/2
-    if (r_in > 0.0) th_in = std::acos(std::clamp(-d / r_in, -1.0, 1.0));
-    else if (d > 0.0) th_in = pi;
-    else if (d < 0.0) th_in = 0.0;
+    if (r_in > 0.0 || d != 0.0) th_in = std::atan2(q_in, -d);
     const double t1 = std::min(th_in, th_out), t2 = std::max(th_in, th_out);
-    // |q| of the hinge line's points on the two circles (0 where the line misses the inner circle).
-    const double q_out = std::sqrt(std::max((r_out - d) * (r_out + d), 0.0));
-    const double q_in = std::sqrt(std::max((r_in - d) * (r_in + d), 0.0));
 
     // Break points: the element's ends and ±t1, ±t2 + 2πk strictly inside it (at most 2 + 4·2).
     const double th_lo = e.angle_lo_rad - phi;

@@ -84,7 +84,7 @@ void Simulation::compute_joint_forces(double dt) {
     for (auto& v : thread_cracks_) v.clear();
     double slip = 0.0;
     std::vector<double> slip_parts((m + kReductionBlock - 1) / kReductionBlock, 0.0);
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads) if (m >= kParallelMin)
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)

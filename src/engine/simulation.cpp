@@ -82,7 +82,7 @@ void Simulation::update_neighbours_if_needed() {
     if (!rebuild) {
         const std::size_t n = balls_.size();
         double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n >= kParallelMin)
         for (std::size_t i = 0; i < n; ++i)
             max_d2 = std::max(max_d2, norm2(balls_.position[i] - reference_positions_[i]));
         rebuild = max_d2 > half_skin * half_skin;
@@ -133,7 +133,7 @@ double Simulation::critical_time_step_s() const {
         kr += ks * lever * lever;
     };
     double best = std::numeric_limits<double>::max();
-#pragma omp parallel for schedule(static) reduction(min : best)
+#pragma omp parallel for schedule(static) reduction(min : best) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         const double r = balls_.radius[i];
         double kt = 0.0, kr = 0.0;
@@ -185,7 +185,7 @@ void Simulation::compute_contact_forces() {
     const LinearParams& p = settings_.linear;
     const std::size_t m = contacts_.size();
     const BallStore& b = balls_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::size_t k = 0; k < m; ++k) {
         const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
         const Vec3 d = b.position[j] - b.position[i];
@@ -231,7 +231,7 @@ void Simulation::compute_wall_forces() {
     const std::size_t m = wall_contacts_.size();
     const BallStore& b = balls_;
     WallContacts& wc = wall_contacts_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::size_t k = 0; k < m; ++k) {
         const std::uint32_t i = wc.ball[k];
         const Wall& w = walls_[wc.wall[k]];
@@ -274,7 +274,7 @@ void Simulation::compute_wall_forces() {
 void Simulation::gather_forces() {
     const auto t0 = Clock::now();
     const std::size_t n = balls_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
         for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
@@ -317,7 +317,7 @@ void Simulation::integrate(double dt) {
     const std::size_t n = b.size();
     const double alpha = settings_.damping;
     const Vec3 g = settings_.gravity_m_per_s2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         if (b.rotation_slot(i) >= 0) continue;
         const Vec3 f = b.force[i] + b.applied_force[i] + g * b.mass[i];
@@ -373,7 +373,7 @@ std::size_t Simulation::touching_contacts() const {
 double Simulation::max_overlap_m() const {
     double best = 0.0;
     const std::size_t m = contacts_.size();
-#pragma omp parallel for schedule(static) reduction(max : best)
+#pragma omp parallel for schedule(static) reduction(max : best) if (m >= kParallelMin)
     for (std::size_t k = 0; k < m; ++k) {
         const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
         best = std::max(best, balls_.radius[i] + balls_.radius[j] - norm(balls_.position[j] - balls_.position[i]));

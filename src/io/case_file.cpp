@@ -161,11 +161,13 @@ void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& wall
         {"wall_force", HistoryItem::Kind::WallForce}, {"wall_position", HistoryItem::Kind::WallPosition}};
     static const std::map<std::string, HistoryItem::Kind> ball_kinds = {
         {"ball_contact_force", HistoryItem::Kind::BallContactForce},
+        {"ball_contact_moment", HistoryItem::Kind::BallContactMoment},
         {"ball_position", HistoryItem::Kind::BallPosition}, {"ball_velocity", HistoryItem::Kind::BallVelocity}};
     const std::string allowed =
         "step, time, time_step, kinetic_energy, elastic_energy, contacts, cracks, bonded_elements, joints_deleted, "
         "wall_force:<wall name>, "
-        "wall_position:<wall name>, ball_contact_force:<ball id>, ball_position:<ball id>, ball_velocity:<ball id>";
+        "wall_position:<wall name>, ball_contact_force:<ball id>, ball_contact_moment:<ball id>, ball_position:<ball id>, "
+        "ball_velocity:<ball id>";
     for (const std::string& item : items) {
         HistoryItem h;
         const auto colon = item.find(':');

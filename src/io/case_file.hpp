@@ -16,7 +16,7 @@ namespace crushlab {
 /// One history column group requested by the case.
 struct HistoryItem {
     enum class Kind { Step, Time, TimeStep, KineticEnergy, ElasticEnergy, Contacts, WallForce, WallPosition,
-                      BallContactForce, BallPosition, BallVelocity, Cracks, BondedElements, JointsDeleted };
+                      BallContactForce, BallContactMoment, BallPosition, BallVelocity, Cracks, BondedElements, JointsDeleted };
     Kind kind = Kind::Step;
     std::string wall;         ///< wall name, for the wall kinds
     std::uint64_t ball = 0;   ///< ball id, for the ball kinds

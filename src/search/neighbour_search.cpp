@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/parallel.hpp"
 #include "model/ball_store.hpp"
 
 namespace crushlab {
@@ -75,7 +76,7 @@ std::vector<BallPair> find_ball_pairs(const BallStore& balls, double skin_m) {
     const std::size_t chunk = 1024;
     const std::size_t chunks = (n + chunk - 1) / chunk;
     std::vector<std::vector<BallPair>> parts(chunks);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMin)
     for (std::size_t c = 0; c < chunks; ++c) {
         std::vector<BallPair>& out = parts[c];
         std::vector<std::uint32_t> partners;

@@ -165,21 +165,41 @@ double abs(const Q4& q) {
     return m;
 }
 
-/// ∫min(g,0) dA, ∫min(g,0)x dA, ∫min(g,0)y dA and the closed area over e by quadrature. For each angle the
-/// radial range is cut to its closed part at ρ* = −g_s/s(α) (the integrand is then a polynomial there);
-/// the angular range is split where ρ* crosses r_in or r_out and where s(α) = 0, so each outer piece is
-/// smooth. The split points only help convergence: the integrand itself is evaluated directly.
-ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const FlatJointElement& e) {
+/// Adaptive bisection with Boost's Gauss–Kronrod rule: each sub-interval is mapped to [−1, 1] and
+/// integrated by gauss_kronrod<double, N> (max_depth 0 there), then bisected while its error estimate
+/// exceeds max(1e-13·|result|, abs_tol), to depth 15. (Boost 1.74's own recursion compares the error
+/// estimate of the [−1, 1] rule with a tolerance scaled to the interval, so on intervals much shorter
+/// than 1 it bisects to the maximum depth whatever the integrand; mapping first avoids that.)
+template <unsigned N, class F>
+Q4 adaptive_gk(const F& f, double lo, double hi, double abs_tol, int depth) {
     using boost::math::quadrature::gauss_kronrod;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    double err = 0;
+    const auto mapped = [&](double t) { return f(mid + half * t); };
+    const Q4 r = half * gauss_kronrod<double, N>::integrate(mapped, -1.0, 1.0, 0, 1e-13, &err);
+    err *= half;
+    if (depth == 0 || err <= std::max(1e-13 * abs(r), abs_tol)) return r;
+    return adaptive_gk<N>(f, lo, mid, 0.5 * abs_tol, depth - 1) +
+           adaptive_gk<N>(f, mid, hi, 0.5 * abs_tol, depth - 1);
+}
+
+/// ∫min(g,0) dA, ∫min(g,0)x dA, ∫min(g,0)y dA and the closed area over e by nested quadrature, angle
+/// outside and radius inside. For each angle the radial range is cut to its closed part at
+/// ρ* = −g_s/s(α), s = a cos α + c sin α (the integrand is then a polynomial there). The angular range is
+/// split where ρ* crosses r_in or r_out and where s(α) = 0, and, near a hinge (small d = g_s/|∇g|), at
+/// angles geometrically spaced away from the zeros of s, where ρ* varies on the scale d/r_out (down to
+/// 1e-17 rad: finer features are below the spacing of the doubles in α); so each outer piece is smooth.
+/// The split points only help convergence: the integrand is evaluated directly.
+ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const FlatJointElement& e) {
     const double r_in = e.r_in_m, r_out = e.r_out_m;
     const double b = std::hypot(a, c);
-    // Normalise the four integrands to O(1) and add a constant offset to each, so that the relative
-    // tolerance of the rule becomes an absolute one of ~1e-15 of the element's scale when a result is ~0.
+    // Normalise the four integrands to O(1) per radian; each angular piece then gets an absolute tolerance
+    // of 1e-15 (near a hinge through the centre the integrand varies on the scale of the spacing of the
+    // doubles in α, so a relative tolerance alone is out of reach on the thinnest pieces).
     const double n_area = r_out * r_out;
     double n_gap = (b * r_out + std::abs(g_s)) * r_out * r_out;
     if (n_gap == 0) n_gap = 1;
     const double n_mom = n_gap * r_out;
-    constexpr double offset = 0.01;
     const auto radial = [&](double alpha) -> Q4 {
         const double ca = std::cos(alpha), sa = std::sin(alpha);
         const double s = a * ca + c * sa;
@@ -187,14 +207,14 @@ ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const Flat
         if (s > 0) hi = std::min(hi, -g_s / s);        // closed for ρ < ρ*
         else if (s < 0) lo = std::max(lo, -g_s / s);   // closed for ρ > ρ*
         else if (!(g_s < 0)) hi = lo;                  // uniform along the ray
-        if (!(hi > lo)) return Q4(offset);
+        if (!(hi > lo)) return Q4(0.0);
         const auto f = [&](double rho) -> Q4 {
             const double g = g_s + rho * s;
             Q4 q;
             q.v = {g * rho / n_gap, g * rho * rho * ca / n_mom, g * rho * rho * sa / n_mom, rho / n_area};
             return q;
         };
-        return gauss_kronrod<double, 15>::integrate(f, lo, hi, 15, 1e-13) + Q4(offset);
+        return adaptive_gk<15>(f, lo, hi, 0.0, 15);
     };
     std::vector<double> cuts = {e.angle_lo_rad, e.angle_hi_rad};
     const auto add_cut = [&](double t) {
@@ -205,8 +225,15 @@ ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const Flat
     };
     if (b > 0) {
         const double phi = std::atan2(c, a);
-        add_cut(phi + pi / 2);
-        add_cut(phi - pi / 2);
+        const double d = std::abs(g_s) / b;
+        for (const double zero : {phi + pi / 2, phi - pi / 2}) {
+            add_cut(zero);
+            if (d > 0 && d < r_out)
+                for (double x = std::max(0.5 * d / r_out, 1e-17); x < pi / 2; x *= 2) {
+                    add_cut(zero + x);
+                    add_cut(zero - x);
+                }
+        }
         for (const double r : {r_in, r_out}) {
             if (r <= 0) continue;
             const double k = -g_s / (b * r);
@@ -219,13 +246,12 @@ ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const Flat
     Q4 sum(0.0);
     for (std::size_t k = 0; k + 1 < cuts.size(); ++k)
         if (cuts[k + 1] > cuts[k])
-            sum += gauss_kronrod<double, 61>::integrate(radial, cuts[k], cuts[k + 1], 15, 1e-13);
-    sum = sum - Q4(offset * (e.angle_hi_rad - e.angle_lo_rad));
+            sum += adaptive_gk<61>(radial, cuts[k], cuts[k + 1], 1e-15, 15);
     return {sum.v[0] * n_gap, sum.v[1] * n_mom, sum.v[2] * n_mom, sum.v[3] * n_area};
 }
 
-/// Worst errors seen, as relative errors (where the reference is well above the floor) and as absolute
-/// errors in units of the element's scale.
+/// Worst errors seen: relative (where the reference is at least 1e-3 of the element's scale) and absolute
+/// in units of that scale.
 struct ErrorLog {
     double worst_rel = 0, worst_abs_scaled = 0;
     int checked = 0, partial = 0;
@@ -246,7 +272,7 @@ void expect_close(const ClosedGapIntegral& got, const ClosedGapIntegral& ref, do
         const double err = std::abs(g[i] - r[i]);
         const double floor = 1e-12 * scale[i];
         if (scale[i] > 0) log.worst_abs_scaled = std::max(log.worst_abs_scaled, err / scale[i]);
-        if (std::abs(r[i]) > 1e3 * floor && r[i] != 0) log.worst_rel = std::max(log.worst_rel, err / std::abs(r[i]));
+        if (std::abs(r[i]) > 1e-3 * scale[i]) log.worst_rel = std::max(log.worst_rel, err / std::abs(r[i]));
         if (!(err <= std::max(1e-9 * std::abs(r[i]), floor)))
             ADD_FAILURE() << names[i] << ": got " << g[i] << " want " << r[i] << " (err " << err
                           << ", scale " << scale[i] << ") for g_s=" << g_s << " a=" << a << " c=" << c
@@ -276,7 +302,10 @@ TEST(ClosedGapIntegral, MatchesNestedAdaptiveQuadrature) {
         const double sign = pick(2) == 0 ? 1.0 : -1.0;
         switch (i % 10) {
             case 0: case 1: g_s = b * radius * uniform(-1.2, 1.2); break;  // mostly partly closed
-            case 2: g_s = sign * b * radius * std::pow(10.0, uniform(-15, -3)); break;  // near hinge
+            case 2:  // near hinge, down to underflow
+                g_s = sign * b * radius * std::pow(10.0, uniform(-15, -3));
+                if (pick(8) == 0) g_s = sign * (pick(2) == 0 ? 1e-300 : 5e-324);
+                break;
             case 3: g_s = 0; if (pick(3) == 0) phi = std::round(phi / (pi / 4)) * (pi / 4); break;
             case 4:  // uniform gap, either sign or zero
                 b = 0;
@@ -316,7 +345,8 @@ TEST(ClosedGapIntegral, MatchesNestedAdaptiveQuadrature) {
         expect_close(got, quadrature_integral(g_s, a, c, e), g_s, a, c, radius, e, index, log);
     }
     std::printf("closed_gap_integral vs quadrature: %d cases (%d with the hinge line in the disk), worst "
-                "relative error %.3g, worst absolute error %.3g of the element scale\n",
+                "relative error %.3g (results >= 1e-3 of the element scale), worst absolute error %.3g of the "
+                "element scale\n",
                 log.checked, log.partial, log.worst_rel, log.worst_abs_scaled);
     EXPECT_GT(log.partial, kCases / 2);
 }
