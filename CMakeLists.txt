@@ -39,14 +39,19 @@ add_library(crushlab_lib
   src/engine/simulation.cpp
   src/engine/joints.cpp
   src/genesis/random_packing.cpp
+  src/genesis/genesis.cpp
+  src/genesis/specimen_metrics.cpp
   src/io/case_file.cpp
   src/io/case_build.cpp
+  src/io/genesis_case.cpp
   src/io/csv_writer.cpp
   src/io/crack_log.cpp
+  src/io/specimen_file.cpp
   src/io/vtk_writer.cpp
   src/io/run_directory.cpp
   src/app/run_case.cpp
   src/app/bench.cpp
+  src/app/genesis_command.cpp
 )
 set_target_properties(crushlab_lib PROPERTIES OUTPUT_NAME crushlab)
 target_include_directories(crushlab_lib PUBLIC src)

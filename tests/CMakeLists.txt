@@ -9,6 +9,7 @@ add_executable(crushlab_tests
   model/ball_store_test.cpp
   search/neighbour_search_test.cpp
   engine/determinism_test.cpp
+  genesis/genesis_test.cpp
   engine/prescribed_motion_test.cpp
   verification/collision_test.cpp
   verification/settling_test.cpp
@@ -23,10 +24,11 @@ target_compile_definitions(crushlab_tests PRIVATE
   CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"
   CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(crushlab_tests crushlab)
-gtest_discover_tests(crushlab_tests PROPERTIES LABELS default DISCOVERY_TIMEOUT 60)
+# Tests run two at a time (ctest -j2) with two OpenMP threads each: threads that wait must sleep, not spin.
+gtest_discover_tests(crushlab_tests PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
 
 add_executable(crushlab_slow_tests
   verification/energy_gas_test.cpp
 )
 target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main)
-gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)

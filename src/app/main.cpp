@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/bench.hpp"
+#include "app/genesis_command.hpp"
 #include "app/run_case.hpp"
 #include "core/error.hpp"
 #include "io/case_file.hpp"
@@ -34,6 +35,20 @@ int main(int argc, char** argv) {
     bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     bench->add_option("--seed", bench_options.seed, "Packing seed");
 
+    GenesisOptions genesis_options;
+    std::uint64_t genesis_seed = 0;
+    CLI::App* genesis = app.add_subcommand("genesis", "Build a bonded specimen from a genesis case and write FILE.clb");
+    genesis->add_option("case", genesis_options.case_path, "Genesis case file (TOML)")->required();
+    genesis->add_option("--out", genesis_options.out_path, "Specimen file to write (.clb)")->required();
+    CLI::Option* seed_option = genesis->add_option("--seed", genesis_seed, "Override the case's seed");
+    genesis->add_option("--threads", genesis_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+
+    std::string info_path;
+    bool info_json = false;
+    CLI::App* info = app.add_subcommand("info", "Verify a specimen file and print its summary");
+    info->add_option("file", info_path, "Specimen file (.clb)")->required();
+    info->add_flag("--json", info_json, "The report as JSON on stdout");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -52,6 +67,11 @@ int main(int argc, char** argv) {
             run_options.progress = !quiet;
             const CaseConfig config = load_case(case_path);
             run_case(config, run_options);
+        } else if (*genesis) {
+            if (*seed_option) genesis_options.seed = genesis_seed;
+            genesis_command(genesis_options);
+        } else if (*info) {
+            info_command(info_path, info_json);
         } else if (*bench) {
             std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
             std::cout << run_bench(bench_options).dump(2) << std::endl;

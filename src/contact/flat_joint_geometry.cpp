@@ -130,9 +130,9 @@ ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJo
 // Method. Work in the gradient frame: b = |∇g| = √(a² + c²), φ = atan2(c, a), p = x cos φ + y sin φ,
 // q = −x sin φ + y cos φ, θ = α − φ, so g = g_s + b·p = g_s + b·ρ·cos θ (the polar s(α) = b cos(α − φ)).
 // The zero line is p = −d, d = g_s/b (the signed distance from the centre to the hinge line); the closed
-// side is p < −d. On the circle of radius r the gap is closed for |θ| > θ_r = acos(−d/r) (clamped to
-// [0, π], so θ_r = 0 when the whole circle is closed and π when it is open; computed as atan2). With t1 = min(θ_in, θ_out)
-// and t2 = max(θ_in, θ_out), along each ray the closed part of [r_in, r_out] is
+// side is p < −d. On the circle of radius r the gap is closed for |θ| > θ_r = acos(−d/r), clamped to
+// [0, π] (θ_r = 0: the whole circle is closed; π: it is open). With t1 = min(θ_in, θ_out) and
+// t2 = max(θ_in, θ_out), along each ray the closed part of [r_in, r_out] is
 //   |θ| < t1: empty;
 //   t1 ≤ |θ| < t2: [ρ*, r_out] if d > 0, [r_in, ρ*] if d < 0, ρ* = −d/cos θ on the hinge line;
 //   |θ| ≥ t2: all of [r_in, r_out].
@@ -144,9 +144,11 @@ ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJo
 // since q = −d tan θ on the line (the cot and 1/sin² forms, written in the end points so that they stay
 // bounded whatever s does). With g = 0 at P_a and P_b, linear-integrand triangle rules give
 //   ∫1 = A = ½·d·(q_a − q_b), ∫g = A·g_s/3, ∫g·p = −A·g_s·d/6, ∫g·q = A·g_s·(q_a + q_b)/12.
-// q is taken from the ray, clamped to the part of the line inside the annulus, so that |q| ≤ r_out even
-// when cos θ rounds to zero near a hinge through the centre (d → 0): each piece contributes at most
-// O(r_out²) area whatever the rounding, and errors stay O(ε) of the element's scale.
+// Robustness: θ_r = atan2(q_r, −d), q_r = √((r − d)(r + d)), so that an arc ends where the line meets
+// its circle to rounding even when the line is nearly tangent (acos loses half the digits there);
+// q on a ray is clamped to the part of the line inside the annulus, so that |q| ≤ r_out even when cos θ
+// rounds to zero near a hinge through the centre (d → 0). Each piece then contributes O(r_out²) area
+// whatever the rounding, and the errors stay O(ε) of the element's scale A_e·r_out·b.
 ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept {
     const double r_out = e.r_out_m, r_in = e.r_in_m;
     const double b = std::sqrt(a * a + c * c);
@@ -154,16 +156,14 @@ ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const Flat
     if (g_s >= reach) return {};     // g ≥ 0 on the whole element (includes g ≡ 0)
     if (g_s <= -reach) return full_gap_integral(g_s, a, c, e);  // g ≤ 0 everywhere, g < 0 but on a null set
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    if (!(b > 0.0) || !std::isfinite(b)) return {nan, nan, nan, nan};  // only NaN / infinite input gets here
+    if (!(b > 0.0) || !std::isfinite(b)) return {nan, nan, nan, nan};  // only NaN or infinite input
     // Now |g_s| < b·r_out: the hinge line crosses the open disk ρ < r_out.
     const double d = std::clamp(g_s / b, -r_out, r_out);
     const double cos_phi = a / b, sin_phi = c / b;
     const double phi = std::atan2(c, a);
 
-    // |q| of the hinge line's points on the two circles (0 where the line misses the circle), and the
-    // angles θ_r = acos(−d/r) of those points, taken as atan2(q_r, −d): well conditioned also where the
-    // line is nearly tangent (acos would lose half the digits there, and the arcs' ends would no longer
-    // meet the line's end points).
+    // |q| of the hinge line's points on the two circles (0 where the line misses the circle), and their
+    // angles θ_r = atan2(q_r, −d) = acos(−d/r) (clamped).
     // (std::max(0.0, x) gives +0 for x = −0, e.g. an underflowed −d², so that atan2 sees q ≥ +0.)
     const double q_out = std::sqrt(std::max(0.0, (r_out - d) * (r_out + d)));
     const double q_in = std::sqrt(std::max(0.0, (r_in - d) * (r_in + d)));
@@ -216,7 +216,8 @@ ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const Flat
         };
         const double qa = line_q(sa, ca), qb = line_q(sb, cb);
         const double tri = 0.5 * d * (qa - qb);  // area of the triangle (0, P_a, P_b), ≥ 0
-        const double sign = d > 0.0 ? -1.0 : 1.0;  // d > 0: region = arc(r_out) − line; d < 0: line − arc(r_in)
+        // d > 0: region = arc(r_out) − line; d < 0: region = line − arc(r_in).
+        const double sign = d > 0.0 ? -1.0 : 1.0;
         line.area += sign * tri;
         line.gap += sign * tri * g_s / 3.0;
         line.gap_p -= sign * tri * g_s * d / 6.0;

@@ -14,17 +14,17 @@ namespace crushlab {
 /// One element of a flat-joint interface: the annular sector r_in ≤ ρ ≤ r_out,
 /// angle_lo ≤ α ≤ angle_hi, with half-angle h = (angle_hi − angle_lo)/2 = π/N_α.
 struct FlatJointElement {
-    double r_in_m = 0.0, r_out_m = 0.0;            ///< ring radii [m], 0 ≤ r_in < r_out
-    double angle_lo_rad = 0.0, angle_hi_rad = 0.0; ///< sector angles from t1 towards t2 [rad]
-    double area_m2 = 0.0;                          ///< A_e = h (r_out² − r_in²) [m²]
-    double centroid_radius_m = 0.0;                ///< ρ_e = (2/3)(r_out³ − r_in³)/(r_out² − r_in²)·sin h/h [m]
-    double centroid_x_m = 0.0, centroid_y_m = 0.0; ///< centroid in the (t1, t2) plane, at the mid-angle [m]
+    double r_in_m = 0.0, r_out_m = 0.0;             ///< ring radii [m], 0 ≤ r_in < r_out
+    double angle_lo_rad = 0.0, angle_hi_rad = 0.0;  ///< sector angles from t1 towards t2 [rad]
+    double area_m2 = 0.0;            ///< A_e = h (r_out² − r_in²) [m²]
+    double centroid_radius_m = 0.0;  ///< ρ_e = (2/3)(r_out³ − r_in³)/(r_out² − r_in²)·sin h/h [m]
+    double centroid_x_m = 0.0, centroid_y_m = 0.0;  ///< centroid in the (t1, t2) plane [m]
     double i_uu_m4 = 0.0;  ///< ∫(u − ρ_e)² dA about its own centroid, u radial along the mid-angle [m⁴]
     double i_ww_m4 = 0.0;  ///< ∫w² dA, w tangential (u × w = n) [m⁴]
 };
 
-/// The elements of an interface of radius radius_m [m] > 0 cut into rings ≥ 1 rings of equal width and
-/// sectors ≥ 1 equal sectors. Element e = ring·sectors + sector; ring 0 is innermost (r_in = 0), sector j
+/// The elements of an interface of radius radius_m [m] > 0 cut into `rings` ≥ 1 rings of equal width and
+/// `sectors` ≥ 1 equal sectors. Element e = ring·sectors + sector; ring 0 is innermost (r_in = 0), sector j
 /// spans [j·2h, (j+1)·2h), h = π/sectors. sectors = 1 gives full rings (h = π, centroid at the centre).
 /// Throws std::invalid_argument on a bad argument (set-up code, not the hot loop).
 std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, int sectors);

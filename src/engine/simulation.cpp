@@ -37,6 +37,23 @@ std::size_t Simulation::add_wall(const Wall& wall) {
     return walls_.size() - 1;
 }
 
+void Simulation::clear_walls() {
+    walls_.clear();
+    stress_free_pending_.clear();
+    neighbours_valid_ = false;
+}
+
+void Simulation::make_wall_contacts_stress_free() {
+    update_neighbours_if_needed();
+    for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+        const std::uint32_t i = wall_contacts_.ball[k];
+        double gap;
+        Vec3 n;
+        if (ball_wall_gap(walls_[wall_contacts_.wall[k]], balls_.position[i], balls_.radius[i], gap, n))
+            wall_contacts_.reference_overlap[k] = std::max(0.0, -gap);
+    }
+}
+
 double Simulation::skin() const {
     if (settings_.skin_m > 0.0) return settings_.skin_m;
     double rmin = std::numeric_limits<double>::max();

@@ -49,6 +49,10 @@ public:
     const std::vector<Wall>& walls() const { return walls_; }
     /// Adds a wall (its start point is recorded) and returns its index.
     std::size_t add_wall(const Wall& wall);
+    /// Removes every wall (e.g. a genesis vessel) from the next step on.
+    void clear_walls();
+    /// Makes every present ball–wall contact stress-free: its current overlap becomes its reference.
+    void make_wall_contacts_stress_free();
     const SimulationSettings& settings() const { return settings_; }
     SimulationSettings& settings() { return settings_; }
 

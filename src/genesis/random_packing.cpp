@@ -70,6 +70,43 @@ std::vector<BallSpec> random_cloud(const CloudSpec& spec) {
     return balls;
 }
 
+void sort_spatially(std::vector<BallSpec>& balls, std::uint64_t first_id) {
+    if (balls.empty()) return;
+    Vec3 lo = balls[0].position_m, hi = lo;
+    for (const BallSpec& b : balls)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], b.position_m[k]);
+            hi[k] = std::max(hi[k], b.position_m[k]);
+        }
+    auto spread = [](std::uint64_t v) {  // 21 bits → every third bit
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::size_t>> keys(balls.size());
+    for (std::size_t i = 0; i < balls.size(); ++i) {
+        std::uint64_t code = 0;
+        for (int k = 0; k < 3; ++k) {
+            const double extent = hi[k] - lo[k];
+            const double f = extent > 0.0 ? (balls[i].position_m[k] - lo[k]) / extent : 0.0;
+            code |= spread(static_cast<std::uint64_t>(f * 2097151.0)) << k;
+        }
+        keys[i] = {code, i};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<BallSpec> sorted;
+    sorted.reserve(balls.size());
+    for (const auto& [code, i] : keys) {
+        sorted.push_back(balls[i]);
+        sorted.back().id = first_id + sorted.size() - 1;
+    }
+    balls = std::move(sorted);
+}
+
 double cube_side_for_porosity(std::size_t count, double d_min, double d_max, double porosity) {
     // Mean of d³ for d uniform in [a, b]: (b⁴ − a⁴) / (4 (b − a)), or a³ when a = b.
     const double mean_d3 = d_max > d_min ? (std::pow(d_max, 4) - std::pow(d_min, 4)) / (4.0 * (d_max - d_min))
@@ -86,6 +123,7 @@ std::vector<BallSpec> dense_packing(std::size_t count, double d_min, double d_ma
     const double start_scale = std::cbrt(0.2 / solid_fraction);
     CloudSpec cloud{count, d_min * start_scale, d_max * start_scale, 2650.0, {}, {side_m, side_m, side_m}, seed, 1};
     std::vector<BallSpec> start = random_cloud(cloud);
+    sort_spatially(start);
 
     SimulationSettings settings;
     settings.linear = {1e8, 1.0, 0.0};

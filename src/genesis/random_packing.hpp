@@ -23,6 +23,11 @@ struct CloudSpec {
 /// addition, up to 1,000 tries per ball). Throws InputError when the region is too small.
 std::vector<BallSpec> random_cloud(const CloudSpec& spec);
 
+/// Reorders the balls along a Z-order (Morton) curve of their centres and renumbers their ids from
+/// first_id in that order, so that balls near in space are near in memory (and contact pairs, which are
+/// ordered by id, are visited in space order): the step then reads memory far more locally.
+void sort_spatially(std::vector<BallSpec>& balls, std::uint64_t first_id = 1);
+
 /// Side of the cube that holds balls of these diameters at the given porosity.
 double cube_side_for_porosity(std::size_t count, double d_min, double d_max, double porosity);
 

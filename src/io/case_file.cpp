@@ -33,7 +33,9 @@ void read_linear(TableReader r, LinearParams& p) {
     r.finish();
 }
 
-FlatJointParams read_flat_joint(TableReader r) {
+}  // namespace
+
+FlatJointParams read_flat_joint_table(TableReader r) {
     FlatJointParams p;
     p.effective_modulus_pa = r.number("effective_modulus_pa", Range::positive());
     p.stiffness_ratio = r.number("stiffness_ratio", Range::positive());
@@ -58,6 +60,8 @@ FlatJointParams read_flat_joint(TableReader r) {
     r.finish();
     return p;
 }
+
+namespace {
 
 CloudSpec read_packing(TableReader r) {
     CloudSpec p;
@@ -125,10 +129,14 @@ Wall read_wall(TableReader r) {
     w.name = r.string("name");
     if (w.name.empty() || w.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
         r.fail("name", r.node("name"), "must be a non-empty name of lower-case letters, digits and '_'");
-    const std::string shape = r.string_or("shape", "plane", {"plane", "rectangle", "disk"});
-    w.shape = shape == "plane" ? WallShape::Plane : shape == "rectangle" ? WallShape::Rectangle : WallShape::Disk;
+    const std::string shape = r.string_or("shape", "plane", {"plane", "rectangle", "disk", "cylinder", "sphere"});
+    w.shape = shape == "plane"       ? WallShape::Plane
+              : shape == "rectangle" ? WallShape::Rectangle
+              : shape == "disk"      ? WallShape::Disk
+              : shape == "cylinder"  ? WallShape::Cylinder
+                                     : WallShape::Sphere;
     w.point_m = r.vec3("point_m");
-    w.normal = r.direction("normal");
+    w.normal = w.shape == WallShape::Sphere ? Vec3{0, 0, 1} : r.direction("normal");
     if (w.shape == WallShape::Rectangle) {
         const toml::node* at = r.node("axis_u");
         Vec3 u = r.direction("axis_u");
@@ -138,7 +146,8 @@ Wall read_wall(TableReader r) {
         w.half_extent_u_m = r.number("half_extent_u_m", Range::positive());
         w.half_extent_v_m = r.number("half_extent_v_m", Range::positive());
     }
-    if (w.shape == WallShape::Disk) w.radius_m = r.number("radius_m", Range::positive());
+    if (w.shape == WallShape::Disk || w.shape == WallShape::Cylinder || w.shape == WallShape::Sphere)
+        w.radius_m = r.number("radius_m", Range::positive());
     w.velocity_m_per_s = r.vec3_or("velocity_m_per_s", {});
     w.stress_free_start = r.boolean_or("stress_free_start", false);
     w.friction = r.number_or("friction", -1.0, Range::non_negative());
@@ -224,7 +233,7 @@ CaseConfig parse_case(const std::string& text, const std::string& path) {
     if (!sim) r.fail("simulation", nullptr, "is required: a [simulation] table with 'steps' or 'duration_s'");
     read_simulation(TableReader(*sim, path, "simulation"), c);
     if (const toml::table* fj = r.table("flat_joint")) {
-        c.flat_joint = read_flat_joint(TableReader(*fj, path, "flat_joint"));
+        c.flat_joint = read_flat_joint_table(TableReader(*fj, path, "flat_joint"));
         // The unbonded contacts default to the flat joint's E*, κ*, μ (as in the paper).
         c.settings.linear = {c.flat_joint->effective_modulus_pa, c.flat_joint->stiffness_ratio, c.flat_joint->friction};
     }

@@ -1,6 +1,7 @@
 #include "model/wall.hpp"
 
 #include <algorithm>
+#include <numbers>
 
 namespace crushlab {
 
@@ -19,6 +20,17 @@ std::vector<Wall> box_walls(const Vec3& lo, const Vec3& hi) {
         high.normal = -axis;
     }
     return walls;
+}
+
+double wall_area_m2(const Wall& w, double length_m) {
+    switch (w.shape) {
+        case WallShape::Rectangle: return 4.0 * w.half_extent_u_m * w.half_extent_v_m;
+        case WallShape::Disk: return std::numbers::pi * w.radius_m * w.radius_m;
+        case WallShape::Cylinder: return 2.0 * std::numbers::pi * w.radius_m * length_m;
+        case WallShape::Sphere: return 4.0 * std::numbers::pi * w.radius_m * w.radius_m;
+        case WallShape::Plane: return 0.0;
+    }
+    return 0.0;
 }
 
 bool closest_point_on_wall(const Wall& w, const Vec3& x, Vec3& closest) {

@@ -7,9 +7,10 @@
 
 namespace crushlab {
 
-enum class WallShape { Plane, Rectangle, Disk };
+enum class WallShape { Plane, Rectangle, Disk, Cylinder, Sphere };
 
-/// A rigid planar wall. Balls touch it on the side its normal points to (one-sided).
+/// A rigid wall. Planes, rectangles and disks hold balls on the side their normal points to; a cylinder
+/// (infinite, axis along normal through point_m) and a sphere (centre point_m) hold them inside.
 struct Wall {
     std::string name;                 ///< unique name, used in history columns
     WallShape shape = WallShape::Plane;
@@ -18,7 +19,7 @@ struct Wall {
     Vec3 axis_u;                      ///< rectangle: unit in-plane axis of half_extent_u
     double half_extent_u_m = 0.0;     ///< rectangle half-size along axis_u [m]
     double half_extent_v_m = 0.0;     ///< rectangle half-size along normal × axis_u [m]
-    double radius_m = 0.0;            ///< disk radius [m]
+    double radius_m = 0.0;            ///< disk, cylinder or sphere radius [m]
     Vec3 velocity_m_per_s;            ///< prescribed translation velocity [m/s]
     bool stress_free_start = false;   ///< contacts present when the run starts begin at zero force
     double friction = -1.0;           ///< wall–ball friction coefficient; < 0: the linear model's μ
@@ -30,6 +31,10 @@ struct Wall {
     /// Normal force on the wall, positive when the balls push it (compression) [N].
     double normal_force_n() const { return -dot(force_n, normal); }
 };
+
+/// Area of the wall a ball can press on, for pressures [m²]; infinite shapes give 0 (the caller knows
+/// the part that matters). Cylinder: lateral area per metre of axis times length_m.
+double wall_area_m2(const Wall& w, double length_m = 0.0);
 
 /// The six infinite planes bounding the box [lo, hi], normals pointing inwards, named x_min, x_max,
 /// y_min, y_max, z_min, z_max.

@@ -126,6 +126,15 @@ std::vector<BallPair> brute_force_ball_pairs(const BallStore& balls, double skin
 }
 
 bool ball_wall_gap(const Wall& w, const Vec3& centre, double radius, double& gap, Vec3& normal) {
+    if (w.shape == WallShape::Cylinder || w.shape == WallShape::Sphere) {
+        // Held inside: the gap is the wall radius minus the distance from the axis (or centre).
+        Vec3 d = centre - w.point_m;
+        if (w.shape == WallShape::Cylinder) d -= w.normal * dot(d, w.normal);
+        const double dist = norm(d);
+        normal = dist > 0.0 ? -d / dist : -w.normal;
+        gap = w.radius_m - dist - radius;
+        return true;
+    }
     if (w.shape == WallShape::Plane) {
         normal = w.normal;
         gap = dot(centre - w.point_m, w.normal) - radius;

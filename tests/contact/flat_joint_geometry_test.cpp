@@ -254,7 +254,7 @@ ClosedGapIntegral quadrature_integral(double g_s, double a, double c, const Flat
 /// in units of that scale.
 struct ErrorLog {
     double worst_rel = 0, worst_abs_scaled = 0;
-    int checked = 0, partial = 0;
+    int checked = 0, partial = 0, split = 0;
 };
 
 /// Compares got with ref: |got − ref| ≤ max(1e-9·|ref|, 1e-12·scale) per component, where the scale is
@@ -324,7 +324,10 @@ TEST(ClosedGapIntegral, MatchesNestedAdaptiveQuadrature) {
             case 8: {  // hinge line tangent to a circle, or along a sector boundary through the centre
                 const int kind = pick(3);
                 if (kind == 0) g_s = sign * b * e.r_out_m;
-                else if (kind == 1) g_s = sign * b * (e.r_in_m > 0 ? e.r_in_m : e.r_out_m) * (1 - 1e-9);
+                else if (kind == 1) {  // nearly tangent to r_in or r_out
+                    const double r = (e.r_in_m > 0 && pick(2) == 0) ? e.r_in_m : e.r_out_m;
+                    g_s = sign * b * r * (1 - std::pow(10.0, uniform(-15, -6)));
+                }
                 else {
                     phi = e.angle_lo_rad + pi / 2 * sign;
                     g_s = pick(2) == 0 ? 0.0 : sign * b * radius * 1e-13;
@@ -342,13 +345,17 @@ TEST(ClosedGapIntegral, MatchesNestedAdaptiveQuadrature) {
         EXPECT_LE(got.gap_area_m3, 0.0);
         EXPECT_GE(got.closed_area_m2, 0.0);
         EXPECT_LE(got.closed_area_m2, e.area_m2);
-        expect_close(got, quadrature_integral(g_s, a, c, e), g_s, a, c, radius, e, index, log);
+        const ClosedGapIntegral ref = quadrature_integral(g_s, a, c, e);
+        if (ref.closed_area_m2 > 1e-9 * e.area_m2 && ref.closed_area_m2 < (1 - 1e-9) * e.area_m2) ++log.split;
+        expect_close(got, ref, g_s, a, c, radius, e, index, log);
     }
-    std::printf("closed_gap_integral vs quadrature: %d cases (%d with the hinge line in the disk), worst "
-                "relative error %.3g (results >= 1e-3 of the element scale), worst absolute error %.3g of the "
-                "element scale\n",
-                log.checked, log.partial, log.worst_rel, log.worst_abs_scaled);
+    std::printf("closed_gap_integral vs quadrature: %d cases (%d with the hinge line in the disk, %d with "
+                "the gap changing sign inside the element), worst "
+                "relative error %.3g (results >= 1e-3 of the element scale), worst absolute error %.3g "
+                "of the element scale\n",
+                log.checked, log.partial, log.split, log.worst_rel, log.worst_abs_scaled);
     EXPECT_GT(log.partial, kCases / 2);
+    EXPECT_GT(log.split, kCases / 3);
 }
 
 // Summed over all elements, the closed part of the disk is the circular segment p < −d (p along ∇g,
@@ -367,7 +374,8 @@ TEST(ClosedGapIntegral, ElementsSumToTheCircularSegment) {
                 const double w = std::sqrt(R * R - d * d);
                 const double seg_a = R * R * std::acos(d / R) - d * w;
                 const double seg_p = -2.0 / 3.0 * w * w * w;
-                const double seg_pp = 0.25 * (d * (R * R - 2 * d * d) * w + std::pow(R, 4) * std::acos(d / R));
+                const double seg_pp =
+                    0.25 * (d * (R * R - 2 * d * d) * w + std::pow(R, 4) * std::acos(d / R));
                 const double gap = b * (seg_p + d * seg_a), gap_p = b * (seg_pp + d * seg_p);
                 ClosedGapIntegral sum;
                 for (const FlatJointElement& e : flat_joint_elements(R, rings, sectors)) {
@@ -468,7 +476,8 @@ TEST(FullGapIntegral, MatchesCentroidAndPolarMomentClosedForms) {
                     const ClosedGapIntegral got = full_gap_integral(g_s, a, c, e);
                     const SectorMoments m = polar_moments(e);
                     const double scale = e.area_m2 * (std::abs(g_s) + R * std::hypot(a, c));
-                    EXPECT_NEAR(got.gap_area_m3, e.area_m2 * (g_s + a * e.centroid_x_m + c * e.centroid_y_m), 1e-14 * scale);
+                    const double g_centroid = g_s + a * e.centroid_x_m + c * e.centroid_y_m;
+                    EXPECT_NEAR(got.gap_area_m3, e.area_m2 * g_centroid, 1e-14 * scale);
                     EXPECT_NEAR(got.gap_area_m3, g_s * e.area_m2 + a * m.x + c * m.y, 1e-13 * scale);
                     EXPECT_NEAR(got.gap_moment_x_m4, g_s * m.x + a * m.xx + c * m.xy, 1e-13 * scale * R);
                     EXPECT_NEAR(got.gap_moment_y_m4, g_s * m.y + a * m.xy + c * m.yy, 1e-13 * scale * R);

@@ -1,0 +1,84 @@
+#include "app/genesis_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/progress.hpp"
+#include "core/parallel.hpp"
+#include "io/genesis_case.hpp"
+#include "io/run_directory.hpp"
+#include "io/specimen_file.hpp"
+
+namespace crushlab {
+namespace {
+
+void print_report(const Specimen& s) {
+    const GenesisReport& r = s.report;
+    auto list = [](const std::vector<double>& values) {
+        std::string out;
+        char buf[32];
+        for (double p : values) {
+            std::snprintf(buf, sizeof buf, out.empty() ? "%.3f" : " %.3f", p);
+            out.append(buf);
+        }
+        return out;
+    };
+    const std::string shells = list(r.shell_porosity), layers = list(r.layer_porosity);
+    std::fprintf(stderr,
+                 "specimen: %zu balls, porosity %.4f (interior %.4f), L/d %.2f (median d %.4g m)\n"
+                 "  coordination %.2f, bond coordination %.2f, bonded elements per ball %.2f\n"
+                 "  joints %zu (bonded %zu, gapped %zu, slit %zu); ball density %.1f kg/m3\n"
+                 "  packing pressure %.5g Pa (radius factor %.6f), residual pressure %.3g Pa\n"
+                 "  interior porosity by shell [%s], by layer [%s]; fabric anisotropy %.4f\n"
+                 "  balls with < 3 contacts %zu, outside the vessel %zu; kinetic energy %.3g J, unbalanced ratio %.2e\n"
+                 "  seed %llu, %llu steps, %s\n",
+                 r.balls, r.porosity, r.interior_porosity, r.l_over_d, r.median_diameter_m, r.coordination,
+                 r.bond_coordination, r.bonded_elements_per_ball, r.joints, r.joints_bonded, r.joints_gapped,
+                 r.joints_slit, r.ball_density_kg_per_m3, r.packing_pressure_pa, r.radius_scale,
+                 r.residual_pressure_pa, shells.c_str(), layers.c_str(), r.fabric_anisotropy, r.floaters, r.escaped,
+                 r.kinetic_energy_j, r.unbalanced_ratio, static_cast<unsigned long long>(r.seed),
+                 static_cast<unsigned long long>(r.steps), format_duration(r.wall_time_s).c_str());
+}
+
+}  // namespace
+
+void genesis_command(const GenesisOptions& o) {
+    GenesisSpec spec = load_genesis_case(o.case_path);  // InputError before any work
+    if (o.seed) {
+        spec.seed = *o.seed;
+        spec.flat_joint.seed = *o.seed;
+    }
+    set_thread_count(o.threads);
+    std::fprintf(stderr, "crushlab genesis %s: seed %llu, %d threads\n", o.case_path.c_str(),
+                 static_cast<unsigned long long>(spec.seed), thread_count());
+    const auto start = std::chrono::steady_clock::now();
+    const Specimen s = run_genesis(spec, [&](const std::string& stage, const std::string& detail) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
+    });
+    const std::filesystem::path out(o.out_path);
+    if (out.has_parent_path()) make_run_directory(out.parent_path().string());
+    write_specimen(o.out_path, s);
+    std::filesystem::path report = out;
+    report.replace_extension(".genesis.json");
+    write_file_atomic(report.string(), report_json(s).dump(2) + "\n");
+    print_report(s);
+    std::fprintf(stderr, "wrote %s and %s\n", o.out_path.c_str(), report.string().c_str());
+}
+
+void info_command(const std::string& path, bool json) {
+    const Specimen s = read_specimen(path);
+    if (json) {
+        std::cout << report_json(s).dump(2) << std::endl;
+        return;
+    }
+    std::fprintf(stderr, "%s: crushlab specimen, format version %u, checksum verified\n", path.c_str(),
+                 kSpecimenFormatVersion);
+    print_report(s);
+}
+
+}  // namespace crushlab

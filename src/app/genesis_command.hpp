@@ -1,0 +1,23 @@
+#pragma once
+/// \file `crushlab genesis` and `crushlab info`.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace crushlab {
+
+struct GenesisOptions {
+    std::string case_path;
+    std::string out_path;                 ///< FILE.clb; the report also goes to FILE.genesis.json
+    std::optional<std::uint64_t> seed;    ///< overrides the case's seed
+    int threads = 0;
+};
+
+/// Builds the specimen of a genesis case, with a progress line per stage, and writes it.
+void genesis_command(const GenesisOptions& options);
+
+/// Verifies a specimen file (checksum first) and prints its summary on stderr, or its report as JSON
+/// on stdout.
+void info_command(const std::string& path, bool json);
+
+}  // namespace crushlab

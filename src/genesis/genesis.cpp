@@ -1,0 +1,318 @@
+#include "genesis/genesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "core/rng.hpp"
+#include "engine/simulation.hpp"
+#include "genesis/random_packing.hpp"
+#include "genesis/specimen_metrics.hpp"
+#include "search/neighbour_search.hpp"
+
+namespace crushlab {
+
+double VesselSpec::volume_m3() const {
+    switch (shape) {
+        case Shape::Box: return box_size_m.x * box_size_m.y * box_size_m.z;
+        case Shape::Cylinder: return std::numbers::pi / 4.0 * diameter_m * diameter_m * height_m;
+        case Shape::Sphere: return std::numbers::pi / 6.0 * diameter_m * diameter_m * diameter_m;
+    }
+    return 0.0;
+}
+
+double VesselSpec::smallest_dimension_m() const {
+    switch (shape) {
+        case Shape::Box: return std::min({box_size_m.x, box_size_m.y, box_size_m.z});
+        case Shape::Cylinder: return std::min(diameter_m, height_m);
+        case Shape::Sphere: return diameter_m;
+    }
+    return 0.0;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The vessel's frictionless walls.
+std::vector<Wall> vessel_walls(const VesselSpec& v) {
+    std::vector<Wall> walls;
+    if (v.shape == VesselSpec::Shape::Box) {
+        walls = box_walls(v.box_size_m * -0.5, v.box_size_m * 0.5);
+    } else if (v.shape == VesselSpec::Shape::Cylinder) {
+        Wall side;
+        side.name = "vessel_side";
+        side.shape = WallShape::Cylinder;
+        side.normal = {0, 0, 1};
+        side.radius_m = 0.5 * v.diameter_m;
+        walls = box_walls({0, 0, -0.5 * v.height_m}, {0, 0, 0.5 * v.height_m});
+        walls.erase(walls.begin(), walls.begin() + 4);  // keep z_min, z_max
+        walls.push_back(side);
+    } else {
+        Wall sphere;
+        sphere.name = "vessel";
+        sphere.shape = WallShape::Sphere;
+        sphere.radius_m = 0.5 * v.diameter_m;
+        walls.push_back(sphere);
+    }
+    for (Wall& w : walls) w.friction = 0.0;
+    return walls;
+}
+
+double vessel_area_m2(const VesselSpec& v) {
+    const Vec3& s = v.box_size_m;
+    switch (v.shape) {
+        case VesselSpec::Shape::Box: return 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x);
+        case VesselSpec::Shape::Cylinder:
+            return std::numbers::pi * v.diameter_m * v.height_m + std::numbers::pi / 2.0 * v.diameter_m * v.diameter_m;
+        case VesselSpec::Shape::Sphere: return std::numbers::pi * v.diameter_m * v.diameter_m;
+    }
+    return 0.0;
+}
+
+/// Mean pressure of the balls on the vessel: Σ normal contact forces / vessel area.
+double vessel_pressure(const Simulation& sim, const VesselSpec& v) {
+    const WallContacts& wc = sim.wall_contacts();
+    double total = 0.0;
+    for (std::size_t k = 0; k < wc.size(); ++k)
+        if (wc.touching[k]) total += dot(wc.force[k], wc.normal[k]);
+    return total / vessel_area_m2(v);
+}
+
+/// Mean unbalanced force over mean contact force (0 when nothing touches and nothing moves).
+double unbalanced_ratio(const Simulation& sim) {
+    const BallStore& b = sim.balls();
+    double unbalanced = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) unbalanced += norm(b.force[i] + b.applied_force[i]);
+    double contact = 0.0;
+    std::size_t count = 0;
+    const BallContacts& c = sim.ball_contacts();
+    for (std::size_t k = 0; k < c.size(); ++k)
+        if (c.touching[k]) { contact += norm(c.force[k]); ++count; }
+    const JointTable& j = sim.joints();
+    for (std::size_t k = 0; k < j.size(); ++k)
+        if (j.active[k]) { contact += norm(j.force[k]); ++count; }
+    if (count == 0 || contact == 0.0) return unbalanced == 0.0 ? 0.0 : 1.0;
+    return (unbalanced / static_cast<double>(b.size())) / (contact / static_cast<double>(count));
+}
+
+/// Largest overlap of a ball pair relative to the smaller diameter.
+double max_relative_overlap(const Simulation& sim) {
+    const BallStore& b = sim.balls();
+    const BallContacts& c = sim.ball_contacts();
+    double worst = 0.0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::uint32_t i = c.ball1[k], j = c.ball2[k];
+        const double overlap = b.radius[i] + b.radius[j] - norm(b.position[j] - b.position[i]);
+        worst = std::max(worst, overlap / (2.0 * std::min(b.radius[i], b.radius[j])));
+    }
+    return worst;
+}
+
+void zero_velocities(Simulation& sim) {
+    BallStore& b = sim.balls();
+    std::fill(b.velocity.begin(), b.velocity.end(), Vec3{});
+    std::fill(b.spin.begin(), b.spin.end(), Vec3{});
+}
+
+/// Steps in chunks until the unbalanced-force ratio is at most ratio, or max_steps. Returns steps taken.
+std::uint64_t relax(Simulation& sim, double ratio, std::uint64_t max_steps) {
+    std::uint64_t steps = 0;
+    while (steps < max_steps) {
+        sim.run(100);
+        steps += 100;
+        if (unbalanced_ratio(sim) <= ratio) break;
+    }
+    return steps;
+}
+
+bool inside(const VesselSpec& v, const Vec3& x, double r) {
+    switch (v.shape) {
+        case VesselSpec::Shape::Box:
+            return std::abs(x.x) <= 0.5 * v.box_size_m.x - r && std::abs(x.y) <= 0.5 * v.box_size_m.y - r &&
+                   std::abs(x.z) <= 0.5 * v.box_size_m.z - r;
+        case VesselSpec::Shape::Cylinder:
+            return std::hypot(x.x, x.y) <= 0.5 * v.diameter_m - r && std::abs(x.z) <= 0.5 * v.height_m - r;
+        case VesselSpec::Shape::Sphere: return norm(x) <= 0.5 * v.diameter_m - r;
+    }
+    return false;
+}
+
+Vec3 bounding_half(const VesselSpec& v) {
+    switch (v.shape) {
+        case VesselSpec::Shape::Box: return v.box_size_m * 0.5;
+        case VesselSpec::Shape::Cylinder: return {0.5 * v.diameter_m, 0.5 * v.diameter_m, 0.5 * v.height_m};
+        case VesselSpec::Shape::Sphere: return {0.5 * v.diameter_m, 0.5 * v.diameter_m, 0.5 * v.diameter_m};
+    }
+    return {};
+}
+
+/// The seeded cloud: N balls at the cloud porosity, diameters uniform by number, overlaps allowed.
+std::vector<BallSpec> cloud(const GenesisSpec& s) {
+    const double a = s.ball_diameter_min_m, b = s.ball_diameter_max_m;
+    const double mean_d3 = b > a ? (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a)) : a * a * a;
+    const double mean_volume = std::numbers::pi / 6.0 * mean_d3;
+    const auto n = static_cast<std::size_t>(std::llround((1.0 - s.cloud_porosity) * s.vessel.volume_m3() / mean_volume));
+    Rng rng(s.seed);
+    const Vec3 half = bounding_half(s.vessel);
+    std::vector<BallSpec> balls(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        BallSpec& ball = balls[k];
+        ball.id = k + 1;
+        ball.radius_m = 0.5 * rng.uniform(a, b);
+        ball.density_kg_per_m3 = s.bulk_density_kg_per_m3;
+        do {
+            ball.position_m = {rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y), rng.uniform(-half.z, half.z)};
+        } while (!inside(s.vessel, ball.position_m, ball.radius_m));
+    }
+    return balls;
+}
+
+/// Mean overlap and mean radius sum of the touching ball pairs.
+std::pair<double, double> mean_overlap(const Simulation& sim) {
+    const BallStore& b = sim.balls();
+    const BallContacts& c = sim.ball_contacts();
+    double overlap = 0.0, length = 0.0;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::uint32_t i = c.ball1[k], j = c.ball2[k];
+        const double o = b.radius[i] + b.radius[j] - norm(b.position[j] - b.position[i]);
+        if (o > 0.0) { overlap += o; length += b.radius[i] + b.radius[j]; ++count; }
+    }
+    if (count == 0) return {0.0, 0.0};
+    return {overlap / static_cast<double>(count), length / static_cast<double>(count)};
+}
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, format, a, b, c);
+    return buf;
+}
+
+}  // namespace
+
+Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
+    const auto start = Clock::now();
+    auto say = [&](const std::string& stage, const std::string& detail) {
+        if (progress) progress(stage, detail);
+    };
+    SimulationSettings settings;
+    settings.linear = {s.flat_joint.effective_modulus_pa, s.flat_joint.stiffness_ratio, 0.0};  // friction off
+    settings.damping = 0.7;
+    settings.skin_m = 0.1 * s.ball_diameter_min_m;
+    Simulation sim(settings);
+    const bool imported = !s.imported.empty();
+    double out_packing_pressure = 0.0, out_scale = 1.0;
+    if (imported) {
+        for (std::size_t k = 0; k < s.imported.size(); ++k) {
+            BallSpec b;
+            b.id = k + 1;
+            b.position_m = {s.imported[k][0], s.imported[k][1], s.imported[k][2]};
+            b.radius_m = s.imported[k][3];
+            b.density_kg_per_m3 = s.bulk_density_kg_per_m3;
+            sim.balls().add(b);
+        }
+        say("import", std::to_string(sim.balls().size()) + " balls");
+    } else {
+        std::vector<BallSpec> balls = cloud(s);
+        sort_spatially(balls);  // memory order follows space: the packing steps run much faster
+        for (const BallSpec& b : balls) sim.balls().add(b);
+        say("cloud", std::to_string(sim.balls().size()) + " balls at porosity " + fmt("%.3f", s.cloud_porosity));
+        for (const Wall& w : vessel_walls(s.vessel)) sim.add_wall(w);
+
+        // Packing: velocities zeroed every few steps until the largest overlap is a quarter diameter.
+        sim.run(1);  // builds the neighbour list the overlap measure reads
+        zero_velocities(sim);
+        std::uint64_t steps = 1;
+        double worst = max_relative_overlap(sim);
+        while (worst > 0.25 && steps < 400000) {
+            for (int k = 0; k < 10; ++k) {
+                sim.run(10);
+                zero_velocities(sim);
+            }
+            steps += 100;
+            worst = max_relative_overlap(sim);
+        }
+        say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
+        steps = relax(sim, s.equilibrium_ratio * 10.0, 100000);
+        say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
+                         static_cast<double>(steps), vessel_pressure(sim, s.vessel)));
+
+        // Radius scaling: one common factor, Newton steps on the mean overlap, until P = P_m within 1 %.
+        double scale = 1.0;
+        double pressure = vessel_pressure(sim, s.vessel);
+        for (int iteration = 0; iteration < 200; ++iteration) {
+            const bool close = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
+            if (close && unbalanced_ratio(sim) <= s.equilibrium_ratio * 10.0) break;
+            const auto [overlap, length] = mean_overlap(sim);
+            double factor = 1.0005;
+            if (pressure > 0.0 && overlap > 0.0) {
+                const double target = overlap * s.material_pressure_pa / pressure;
+                factor = 1.0 - (overlap - target) / length;
+            }
+            factor = std::clamp(factor, 0.99, 1.01);
+            scale *= factor;
+            BallStore& b = sim.balls();
+            for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
+            sim.invalidate_neighbours();
+            relax(sim, s.equilibrium_ratio * 10.0, 5000);
+            pressure = vessel_pressure(sim, s.vessel);
+            say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
+                               s.material_pressure_pa));
+        }
+        out_packing_pressure = pressure;
+        out_scale = scale;
+    }
+
+    // Bonding: every pair with gap ≤ g_i gets a stress-free flat joint; later contacts are frictional.
+    sim.settings().linear.friction = s.flat_joint.friction;
+    zero_velocities(sim);
+    const std::size_t joints = sim.install_flat_joints(s.flat_joint);
+    say("bonding", std::to_string(joints) + " flat joints");
+    double residual = 0.0;
+    if (!imported) {
+        sim.make_wall_contacts_stress_free();  // the vessel's push vanishes with the packing's (our choice)
+        relax(sim, s.equilibrium_ratio, 20000);
+        residual = vessel_pressure(sim, s.vessel);
+        sim.clear_walls();
+    }
+    zero_velocities(sim);
+    relax(sim, s.equilibrium_ratio, 20000);
+    say("release", fmt("residual pressure %.3g Pa, unbalanced ratio %.2e", residual, unbalanced_ratio(sim)));
+
+    // Ball density from the bulk density: ρ_ball = ρ_bulk · V_specimen / ΣV_balls.
+    BallStore& b = sim.balls();
+    double ball_volume = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) ball_volume += 4.0 / 3.0 * std::numbers::pi * std::pow(b.radius[i], 3);
+    const double ball_density = s.bulk_density_kg_per_m3 * s.vessel.volume_m3() / ball_volume;
+    for (std::size_t i = 0; i < b.size(); ++i) b.set_density(i, ball_density);
+
+    Specimen out;
+    out.material = s.flat_joint;
+    out.vessel = s.vessel;
+    out.joints = sim.joints();
+    out.balls.resize(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        BallSpec& ball = out.balls[i];
+        ball.id = b.id[i];
+        ball.position_m = b.position[i];
+        ball.radius_m = b.radius[i];
+        ball.density_kg_per_m3 = ball_density;
+    }
+    GenesisReport& r = out.report;
+    describe_specimen(sim, s.vessel, r);
+    r.packing_pressure_pa = out_packing_pressure;
+    r.radius_scale = out_scale;
+    r.residual_pressure_pa = residual;
+    r.ball_density_kg_per_m3 = ball_density;
+    r.kinetic_energy_j = sim.kinetic_energy_j();
+    r.unbalanced_ratio = unbalanced_ratio(sim);
+    r.steps = sim.step_count();
+    r.seed = s.seed;
+    r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return out;
+}
+
+}  // namespace crushlab

@@ -1,0 +1,87 @@
+#pragma once
+/// \file Specimen genesis (docs/genesis.md): vessel → cloud → packing → radius scaling to the material
+/// pressure → flat-joint bonding → release, with the genesis report.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contact/flat_joint.hpp"
+#include "core/vec3.hpp"
+#include "model/ball_store.hpp"
+
+namespace crushlab {
+
+/// The vessel, which is also the specimen's final shape. Centred on the origin; axis along z.
+struct VesselSpec {
+    enum class Shape { Box, Cylinder, Sphere };
+    Shape shape = Shape::Cylinder;
+    Vec3 box_size_m;          ///< box edges [m]
+    double diameter_m = 0.0;  ///< cylinder or sphere diameter [m]
+    double height_m = 0.0;    ///< cylinder height [m]
+
+    double volume_m3() const;
+    /// The smallest specimen dimension (the L of L/d) [m].
+    double smallest_dimension_m() const;
+};
+
+/// What genesis needs.
+struct GenesisSpec {
+    VesselSpec vessel;
+    double ball_diameter_min_m = 1.0e-3;
+    double ball_diameter_max_m = 1.6e-3;
+    double bulk_density_kg_per_m3 = 2650.0;  ///< density of the specimen, porosity included
+    double cloud_porosity = 0.35;            ///< porosity of the initial (overlapping) cloud
+    double material_pressure_pa = 1e5;       ///< P_m of the radius scaling
+    double pressure_tolerance = 0.01;        ///< relative
+    double equilibrium_ratio = 1e-4;         ///< mean unbalanced force / mean contact force at equilibrium
+    FlatJointParams flat_joint;              ///< the material (its E*, κ* also drive packing, frictionless)
+    std::uint64_t seed = 1;
+    /// Imported balls (x, y, z, r) instead of a packed cloud; bonded and released the same way.
+    std::vector<std::array<double, 4>> imported;
+};
+
+/// The genesis report (printed, stored in the specimen file and in genesis.json).
+struct GenesisReport {
+    std::size_t balls = 0;
+    double porosity = 0;               ///< 1 − ΣV_balls / V_vessel
+    double l_over_d = 0;               ///< smallest specimen dimension / median ball diameter
+    double median_diameter_m = 0;
+    double coordination = 0;           ///< 2 × (joints + touching linear pairs) / balls
+    double bond_coordination = 0;      ///< 2 × joints / balls
+    double bonded_elements_per_ball = 0;
+    std::size_t joints = 0, joints_bonded = 0, joints_gapped = 0, joints_slit = 0;
+    double packing_pressure_pa = 0;    ///< mean wall pressure after radius scaling
+    double residual_pressure_pa = 0;   ///< mean wall pressure after bonding and equilibrium in the vessel
+    double radius_scale = 1;           ///< the common radius factor of the scaling
+    std::vector<double> shell_porosity;  ///< interior radial shells, inner to outer
+    std::vector<double> layer_porosity;  ///< interior axial layers, bottom to top
+    double interior_porosity = 0;
+    double fabric_anisotropy = 0;      ///< largest eigenvalue of ⟨n⊗n⟩ over interior contacts − 1/3
+    std::size_t floaters = 0;          ///< balls with fewer than 3 contacts
+    std::size_t escaped = 0;           ///< balls found outside the vessel (+ one diameter) after release
+    double ball_density_kg_per_m3 = 0;
+    double kinetic_energy_j = 0;       ///< after release
+    double unbalanced_ratio = 0;       ///< after release
+    std::uint64_t steps = 0;
+    std::uint64_t seed = 0;
+    double wall_time_s = 0;
+};
+
+/// A bonded specimen: the balls at rest, the joints with their full state, the material, the report.
+struct Specimen {
+    std::vector<BallSpec> balls;   ///< ids, positions, radii, ball densities
+    JointTable joints;             ///< ball indices refer to balls' order
+    FlatJointParams material;
+    VesselSpec vessel;
+    GenesisReport report;
+};
+
+/// Progress: stage name and a line of detail.
+using GenesisProgress = std::function<void(const std::string& stage, const std::string& detail)>;
+
+/// Builds the specimen. Deterministic for a given spec (and seed), for any thread count.
+Specimen run_genesis(const GenesisSpec& spec, const GenesisProgress& progress = {});
+
+}  // namespace crushlab

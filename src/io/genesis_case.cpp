@@ -1,0 +1,114 @@
+#include "io/genesis_case.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/case_file.hpp"
+#include "io/toml_reader.hpp"
+
+namespace crushlab {
+
+FlatJointParams read_flat_joint_table(TableReader r);  // case_file.cpp
+
+namespace {
+
+VesselSpec read_vessel(TableReader& r) {
+    VesselSpec v;
+    const std::string shape = r.string("vessel", {"box", "cylinder", "sphere"});
+    if (shape == "box") {
+        v.shape = VesselSpec::Shape::Box;
+        v.box_size_m = r.vec3("size_m", Range::positive());
+    } else if (shape == "cylinder") {
+        v.shape = VesselSpec::Shape::Cylinder;
+        v.diameter_m = r.number("diameter_m", Range::positive());
+        v.height_m = r.number("height_m", Range::positive());
+    } else {
+        v.shape = VesselSpec::Shape::Sphere;
+        v.diameter_m = r.number("diameter_m", Range::positive());
+    }
+    return v;
+}
+
+}  // namespace
+
+std::vector<std::array<double, 4>> read_ball_list(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
+    std::vector<std::array<double, 4>> balls;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        const auto hash = line.find('#');
+        if (hash != std::string::npos) line.erase(hash);
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        if (number == 1 && line.find("x_m") != std::string::npos) {
+            if (line.find("x_m,y_m,z_m,radius_m") == std::string::npos)
+                throw InputError(path, number, "", "a CSV ball list needs the header x_m,y_m,z_m,radius_m");
+            continue;
+        }
+        for (char& ch : line)
+            if (ch == ',') ch = ' ';
+        std::istringstream row(line);
+        std::array<double, 4> b{};
+        for (double& v : b)
+            if (!(row >> v)) throw InputError(path, number, "", "needs four numbers: x y z radius (metres)");
+        std::string extra;
+        if (row >> extra) throw InputError(path, number, "", "has more than four values (expected x y z radius)");
+        if (!(b[3] > 0.0)) throw InputError(path, number, "", "has a radius that is not > 0");
+        balls.push_back(b);
+    }
+    if (balls.empty()) throw InputError(path, 0, "", "holds no balls");
+    return balls;
+}
+
+GenesisSpec parse_genesis_case(const std::string& text, const std::string& path) {
+    toml::table root;
+    try {
+        root = toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        throw InputError(path, static_cast<int>(e.source().begin.line), "", "is not valid TOML: " + std::string(e.description()));
+    }
+    TableReader top(root, path, "");
+    top.string_or("title", "");
+    GenesisSpec s;
+    const toml::table* g = top.table("genesis");
+    if (!g) top.fail("genesis", nullptr, "is required: a [genesis] table with the vessel and the ball sizes");
+    TableReader r(*g, path, "genesis");
+    s.vessel = read_vessel(r);
+    s.ball_diameter_min_m = r.number("ball_diameter_min_m", Range::positive());
+    s.ball_diameter_max_m = r.number("ball_diameter_max_m", Range::positive());
+    if (s.ball_diameter_max_m < s.ball_diameter_min_m)
+        r.fail("ball_diameter_max_m", r.node("ball_diameter_max_m"), "must be >= ball_diameter_min_m");
+    if (s.vessel.smallest_dimension_m() < 4.0 * s.ball_diameter_max_m)
+        r.fail("vessel", r.node("vessel"), "is smaller than four of the largest balls across: enlarge it or use smaller balls");
+    s.bulk_density_kg_per_m3 = r.number("bulk_density_kg_per_m3", Range::positive());
+    s.cloud_porosity = r.number_or("cloud_porosity", 0.35, {0.2, 0.9, false, false});
+    s.material_pressure_pa = r.number_or("material_pressure_pa", 1e5, Range::positive());
+    s.equilibrium_ratio = r.number_or("equilibrium_ratio", 1e-4, {0.0, 0.1, true, false});
+    s.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    const std::string import = r.string_or("import_file", "");
+    r.finish();
+    if (!import.empty()) {
+        std::filesystem::path p(import);
+        if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
+        s.imported = read_ball_list(p.string());
+    }
+    const toml::table* fj = top.table("flat_joint");
+    if (!fj) top.fail("flat_joint", nullptr, "is required: the [flat_joint] material that bonds the specimen");
+    s.flat_joint = read_flat_joint_table(TableReader(*fj, path, "flat_joint"));
+    s.flat_joint.seed = s.seed;
+    top.finish();
+    return s;
+}
+
+GenesisSpec load_genesis_case(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_genesis_case(text.str(), path);
+}
+
+}  // namespace crushlab

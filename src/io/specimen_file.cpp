@@ -1,0 +1,269 @@
+#include "io/specimen_file.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "io/run_directory.hpp"
+
+namespace crushlab {
+namespace {
+
+constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'B'};
+constexpr std::size_t kHeader = 8 + 4 + 4 + 8;  // magic, version, flags, payload size
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::size_t i = 0; i < n; ++i) {
+        h ^= static_cast<unsigned char>(data[i]);
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+class Writer {
+public:
+    template <class T>
+    void put(const T& v) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    }
+    void put(const Vec3& v) { put(v.x); put(v.y); put(v.z); }
+    void put_string(const std::string& s) {
+        put(static_cast<std::uint64_t>(s.size()));
+        bytes += s;
+    }
+    template <class T>
+    void put_all(const std::vector<T>& v) {
+        for (const T& x : v) put(x);
+    }
+    std::string bytes;
+};
+
+class Reader {
+public:
+    Reader(const std::string& b, std::size_t start, std::size_t end, const std::string& path)
+        : b_(b), at_(start), end_(end), path_(path) {}
+    template <class T>
+    T get() {
+        static_assert(std::is_trivially_copyable_v<T>);
+        need(sizeof(T));
+        T v;
+        std::memcpy(&v, b_.data() + at_, sizeof v);
+        at_ += sizeof v;
+        return v;
+    }
+    Vec3 vec3() {
+        const double x = get<double>(), y = get<double>(), z = get<double>();
+        return {x, y, z};
+    }
+    std::string string() {
+        const auto n = get<std::uint64_t>();
+        need(n);
+        std::string s = b_.substr(at_, n);
+        at_ += n;
+        return s;
+    }
+    template <class T>
+    void get_all(std::vector<T>& v, std::size_t n) {
+        v.resize(n);
+        for (T& x : v) {
+            if constexpr (std::is_same_v<T, Vec3>) x = vec3(); else x = get<T>();
+        }
+    }
+    bool done() const { return at_ == end_; }
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InputError(path_, 0, "", "is not a valid specimen file: " + what);
+    }
+
+private:
+    void need(std::uint64_t n) const {
+        if (n > end_ - at_) fail("its contents end early (truncated or corrupted)");
+    }
+    const std::string& b_;
+    std::size_t at_, end_;
+    const std::string& path_;
+};
+
+void put_material(Writer& w, const FlatJointParams& p) {
+    w.put(p.effective_modulus_pa); w.put(p.stiffness_ratio); w.put(p.friction);
+    w.put(p.bond_tensile_strength_pa); w.put(p.bond_cohesion_pa); w.put(p.bond_friction_angle_deg);
+    w.put(p.bond_tensile_strength_std_pa); w.put(p.bond_cohesion_std_pa); w.put(p.radius_multiplier);
+    w.put(static_cast<std::int32_t>(p.rings)); w.put(static_cast<std::int32_t>(p.sectors));
+    w.put(p.installation_gap_m); w.put(p.bonded_fraction); w.put(p.gapped_fraction);
+    w.put(p.gap_mean_m); w.put(p.gap_std_m); w.put(p.deletion_gap_m); w.put(p.seed);
+}
+
+FlatJointParams get_material(Reader& r) {
+    FlatJointParams p;
+    p.effective_modulus_pa = r.get<double>(); p.stiffness_ratio = r.get<double>(); p.friction = r.get<double>();
+    p.bond_tensile_strength_pa = r.get<double>(); p.bond_cohesion_pa = r.get<double>(); p.bond_friction_angle_deg = r.get<double>();
+    p.bond_tensile_strength_std_pa = r.get<double>(); p.bond_cohesion_std_pa = r.get<double>(); p.radius_multiplier = r.get<double>();
+    p.rings = r.get<std::int32_t>(); p.sectors = r.get<std::int32_t>();
+    p.installation_gap_m = r.get<double>(); p.bonded_fraction = r.get<double>(); p.gapped_fraction = r.get<double>();
+    p.gap_mean_m = r.get<double>(); p.gap_std_m = r.get<double>(); p.deletion_gap_m = r.get<double>(); p.seed = r.get<std::uint64_t>();
+    if (p.rings < 1 || p.rings > 8 || p.sectors < 1 || p.sectors > 16) r.fail("its flat-joint element layout is out of range");
+    return p;
+}
+
+}  // namespace
+
+nlohmann::json report_json(const Specimen& s) {
+    const GenesisReport& r = s.report;
+    const char* shape = s.vessel.shape == VesselSpec::Shape::Box ? "box"
+                        : s.vessel.shape == VesselSpec::Shape::Cylinder ? "cylinder" : "sphere";
+    nlohmann::json j;
+    j["balls"] = r.balls;
+    j["joints"] = r.joints;
+    j["porosity"] = r.porosity;
+    j["l_over_d"] = r.l_over_d;
+    j["seed"] = r.seed;
+    j["vessel"] = {{"shape", shape}, {"diameter_m", s.vessel.diameter_m}, {"height_m", s.vessel.height_m},
+                   {"box_size_m", {s.vessel.box_size_m.x, s.vessel.box_size_m.y, s.vessel.box_size_m.z}}};
+    j["median_diameter_m"] = r.median_diameter_m;
+    j["coordination"] = r.coordination;
+    j["bond_coordination"] = r.bond_coordination;
+    j["bonded_elements_per_ball"] = r.bonded_elements_per_ball;
+    j["joints_by_type"] = {{"bonded", r.joints_bonded}, {"gapped", r.joints_gapped}, {"slit", r.joints_slit}};
+    j["packing_pressure_pa"] = r.packing_pressure_pa;
+    j["residual_pressure_pa"] = r.residual_pressure_pa;
+    j["radius_scale"] = r.radius_scale;
+    j["interior_porosity"] = r.interior_porosity;
+    j["shell_porosity"] = r.shell_porosity;
+    j["layer_porosity"] = r.layer_porosity;
+    j["fabric_anisotropy"] = r.fabric_anisotropy;
+    j["balls_with_fewer_than_3_contacts"] = r.floaters;
+    j["balls_outside_vessel"] = r.escaped;
+    j["ball_density_kg_per_m3"] = r.ball_density_kg_per_m3;
+    j["kinetic_energy_j"] = r.kinetic_energy_j;
+    j["unbalanced_ratio"] = r.unbalanced_ratio;
+    j["steps"] = r.steps;
+    j["wall_time_s"] = r.wall_time_s;
+    return j;
+}
+
+std::string specimen_bytes(const Specimen& s) {
+    Writer w;
+    const JointTable& t = s.joints;
+    w.put(static_cast<std::uint64_t>(s.balls.size()));
+    w.put(static_cast<std::uint64_t>(t.size()));
+    w.put(static_cast<std::int32_t>(t.elements_per_joint));
+    put_material(w, s.material);
+    w.put(static_cast<std::uint32_t>(s.vessel.shape));
+    w.put(s.vessel.box_size_m); w.put(s.vessel.diameter_m); w.put(s.vessel.height_m);
+    w.put_string(report_json(s).dump());
+    // The report's numbers bit-exactly (the JSON is for people and other tools).
+    const GenesisReport& r = s.report;
+    for (double v : {r.porosity, r.l_over_d, r.median_diameter_m, r.coordination, r.bond_coordination,
+                     r.bonded_elements_per_ball, r.packing_pressure_pa, r.residual_pressure_pa, r.radius_scale,
+                     r.interior_porosity, r.fabric_anisotropy, r.ball_density_kg_per_m3, r.kinetic_energy_j,
+                     r.unbalanced_ratio, r.wall_time_s})
+        w.put(v);
+    for (std::uint64_t v : {std::uint64_t{r.balls}, std::uint64_t{r.joints}, std::uint64_t{r.joints_bonded},
+                            std::uint64_t{r.joints_gapped}, std::uint64_t{r.joints_slit}, std::uint64_t{r.floaters},
+                            std::uint64_t{r.escaped}, r.steps, r.seed})
+        w.put(v);
+    w.put(static_cast<std::uint64_t>(r.shell_porosity.size())); w.put_all(r.shell_porosity);
+    w.put(static_cast<std::uint64_t>(r.layer_porosity.size())); w.put_all(r.layer_porosity);
+    for (const BallSpec& b : s.balls) {
+        w.put(b.id); w.put(b.position_m); w.put(b.radius_m); w.put(b.density_kg_per_m3);
+    }
+    w.put_all(t.ball1); w.put_all(t.ball2); w.put_all(t.type); w.put_all(t.active); w.put_all(t.radius_m);
+    w.put_all(t.normal_stiffness); w.put_all(t.initial_gap_m); w.put_all(t.surface_gap_m); w.put_all(t.bend_rad);
+    w.put_all(t.shear_displacement_m); w.put_all(t.axis1); w.put_all(t.normal); w.put_all(t.tensile_strength_pa);
+    w.put_all(t.cohesion_pa); w.put_all(t.tan_friction_angle); w.put_all(t.bonded_elements);
+    w.put_all(t.element_state); w.put_all(t.element_shear_n); w.put_all(t.element_normal_n);
+    w.put_all(t.element_moment_x); w.put_all(t.element_moment_y);
+    w.put_all(t.force); w.put_all(t.moment1); w.put_all(t.moment2);
+
+    std::string file(kMagic, sizeof kMagic);
+    const std::uint32_t version = kSpecimenFormatVersion, flags = 0;
+    const std::uint64_t size = w.bytes.size();
+    file.append(reinterpret_cast<const char*>(&version), 4);
+    file.append(reinterpret_cast<const char*>(&flags), 4);
+    file.append(reinterpret_cast<const char*>(&size), 8);
+    file += w.bytes;
+    const std::uint64_t sum = fnv1a(file.data(), file.size());
+    file.append(reinterpret_cast<const char*>(&sum), 8);
+    return file;
+}
+
+void write_specimen(const std::string& path, const Specimen& s) { write_file_atomic(path, specimen_bytes(s)); }
+
+Specimen parse_specimen(const std::string& bytes, const std::string& path) {
+    auto fail = [&](const std::string& what) -> void { throw InputError(path, 0, "", "is not a valid specimen file: " + what); };
+    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+        fail("it does not start with the crushlab specimen magic number (not a .clb file, or empty)");
+    std::uint32_t version;
+    std::uint64_t size;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    std::memcpy(&size, bytes.data() + 16, 8);
+    if (version != kSpecimenFormatVersion)
+        fail("format version " + std::to_string(version) + " is not supported (this crushlab reads version " +
+             std::to_string(kSpecimenFormatVersion) + "); use the crushlab that wrote it");
+    if (size != bytes.size() - kHeader - 8)
+        fail("its size does not match its header (" + std::to_string(bytes.size()) + " bytes, header says " +
+             std::to_string(size + kHeader + 8) + "): the file is truncated or has bytes added");
+    std::uint64_t stored;
+    std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+    if (stored != fnv1a(bytes.data(), bytes.size() - 8)) fail("its checksum does not match (the file is corrupted)");
+
+    Reader r(bytes, kHeader, bytes.size() - 8, path);
+    Specimen s;
+    const auto balls = r.get<std::uint64_t>();
+    const auto joints = r.get<std::uint64_t>();
+    const auto per_joint = r.get<std::int32_t>();
+    s.material = get_material(r);
+    if (per_joint != s.material.rings * s.material.sectors) r.fail("its element count does not match its layout");
+    const auto shape = r.get<std::uint32_t>();
+    if (shape > 2) r.fail("its vessel shape is unknown");
+    s.vessel.shape = static_cast<VesselSpec::Shape>(shape);
+    s.vessel.box_size_m = r.vec3(); s.vessel.diameter_m = r.get<double>(); s.vessel.height_m = r.get<double>();
+    (void)r.string();  // the JSON copy of the report
+    GenesisReport& rep = s.report;
+    for (double* v : {&rep.porosity, &rep.l_over_d, &rep.median_diameter_m, &rep.coordination, &rep.bond_coordination,
+                      &rep.bonded_elements_per_ball, &rep.packing_pressure_pa, &rep.residual_pressure_pa, &rep.radius_scale,
+                      &rep.interior_porosity, &rep.fabric_anisotropy, &rep.ball_density_kg_per_m3, &rep.kinetic_energy_j,
+                      &rep.unbalanced_ratio, &rep.wall_time_s})
+        *v = r.get<double>();
+    std::uint64_t u[9];
+    for (std::uint64_t& v : u) v = r.get<std::uint64_t>();
+    rep.balls = u[0]; rep.joints = u[1]; rep.joints_bonded = u[2]; rep.joints_gapped = u[3]; rep.joints_slit = u[4];
+    rep.floaters = u[5]; rep.escaped = u[6]; rep.steps = u[7]; rep.seed = u[8];
+    r.get_all(rep.shell_porosity, r.get<std::uint64_t>() & 0xff);
+    r.get_all(rep.layer_porosity, r.get<std::uint64_t>() & 0xff);
+    s.balls.resize(balls);
+    for (BallSpec& b : s.balls) {
+        b.id = r.get<std::uint64_t>(); b.position_m = r.vec3(); b.radius_m = r.get<double>(); b.density_kg_per_m3 = r.get<double>();
+        if (!(b.radius_m > 0.0) || !(b.density_kg_per_m3 > 0.0)) r.fail("ball " + std::to_string(b.id) + " has a non-positive radius or density");
+    }
+    JointTable& t = s.joints;
+    t.elements_per_joint = per_joint;
+    t.unit_elements = flat_joint_elements(1.0, s.material.rings, s.material.sectors);
+    const std::size_t e = joints * static_cast<std::size_t>(per_joint);
+    r.get_all(t.ball1, joints); r.get_all(t.ball2, joints); r.get_all(t.type, joints); r.get_all(t.active, joints);
+    r.get_all(t.radius_m, joints); r.get_all(t.normal_stiffness, joints); r.get_all(t.initial_gap_m, joints);
+    r.get_all(t.surface_gap_m, joints); r.get_all(t.bend_rad, joints); r.get_all(t.shear_displacement_m, joints);
+    r.get_all(t.axis1, joints); r.get_all(t.normal, joints); r.get_all(t.tensile_strength_pa, joints);
+    r.get_all(t.cohesion_pa, joints); r.get_all(t.tan_friction_angle, joints); r.get_all(t.bonded_elements, joints);
+    r.get_all(t.element_state, e); r.get_all(t.element_shear_n, e); r.get_all(t.element_normal_n, e);
+    r.get_all(t.element_moment_x, e); r.get_all(t.element_moment_y, e);
+    r.get_all(t.force, joints); r.get_all(t.moment1, joints); r.get_all(t.moment2, joints);
+    for (std::size_t k = 0; k < joints; ++k)
+        if (t.ball1[k] >= balls || t.ball2[k] >= balls) r.fail("joint " + std::to_string(k) + " names a ball that is not in the file");
+    if (!r.done()) r.fail("it has data after its last section");
+    return s;
+}
+
+Specimen read_specimen(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    return parse_specimen(bytes.str(), path);
+}
+
+}  // namespace crushlab

@@ -1,0 +1,28 @@
+#pragma once
+/// \file The .clb specimen file: one versioned binary format (magic, version, sizes, FNV-1a checksum) with
+/// every ball, every joint with its full state, the material, the vessel and the genesis report.
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "genesis/genesis.hpp"
+
+namespace crushlab {
+
+/// The current format version; files of a newer or unknown version are refused.
+inline constexpr std::uint32_t kSpecimenFormatVersion = 1;
+
+/// Serialises the specimen (bit-exact doubles) to the file's bytes.
+std::string specimen_bytes(const Specimen& s);
+/// Writes it to path through a temporary file renamed on success.
+void write_specimen(const std::string& path, const Specimen& s);
+/// Reads and verifies a specimen file: the whole-file checksum first, then the structure. Throws
+/// InputError (naming the file and what is wrong) for a bad magic, version, size or checksum.
+Specimen read_specimen(const std::string& path);
+/// The same from bytes already in memory (path only names the source in messages).
+Specimen parse_specimen(const std::string& bytes, const std::string& path);
+
+/// The genesis report as JSON (the top level of `crushlab info --json` and genesis.json).
+nlohmann::json report_json(const Specimen& s);
+
+}  // namespace crushlab

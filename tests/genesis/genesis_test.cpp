@@ -1,0 +1,129 @@
+// Specimen genesis on small specimens (procedures.md §1): counts, porosity, L/d, the pressure servo,
+// release at rest, determinism across threads and seeds, and the .clb file.
+#include "genesis/genesis.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "io/specimen_file.hpp"
+
+namespace crushlab {
+namespace {
+
+GenesisSpec small(VesselSpec::Shape shape, std::uint64_t seed = 1) {
+    GenesisSpec s;
+    s.vessel.shape = shape;
+    s.vessel.diameter_m = 0.010;
+    s.vessel.height_m = 0.020;
+    s.seed = seed;
+    s.flat_joint.effective_modulus_pa = 8e9;
+    s.flat_joint.stiffness_ratio = 3.0;
+    s.flat_joint.friction = 0.577;
+    s.flat_joint.bond_tensile_strength_pa = 4e6;
+    s.flat_joint.bond_cohesion_pa = 23e6;
+    s.flat_joint.bond_friction_angle_deg = 30;
+    s.flat_joint.installation_gap_m = 2e-4;
+    s.flat_joint.seed = seed;
+    return s;
+}
+
+/// Balls of a cloud at porosity 0.35 with diameters uniform in [1.0, 1.6] mm: (1 − n)·V / E[πd³/6],
+/// E[d³] = (b⁴ − a⁴)/(4(b − a)).
+double expected_count(double volume) {
+    const double a = 1.0e-3, b = 1.6e-3;
+    return 0.65 * volume / (std::numbers::pi / 6.0 * (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a)));
+}
+
+class SmallSpecimens : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        set_thread_count(2);
+        sphere_ = new Specimen(run_genesis(small(VesselSpec::Shape::Sphere)));
+        cylinder_ = new Specimen(run_genesis(small(VesselSpec::Shape::Cylinder)));
+    }
+    static void TearDownTestSuite() {
+        delete sphere_;
+        delete cylinder_;
+    }
+    static Specimen* sphere_;
+    static Specimen* cylinder_;
+};
+Specimen* SmallSpecimens::sphere_ = nullptr;
+Specimen* SmallSpecimens::cylinder_ = nullptr;
+
+TEST_F(SmallSpecimens, CountsPorosityAndLOverDFallInTheExpectedRanges) {
+    for (const Specimen* s : {sphere_, cylinder_}) {
+        const GenesisReport& r = s->report;
+        EXPECT_NEAR(static_cast<double>(r.balls), expected_count(s->vessel.volume_m3()), 1.0);
+        // Dense random packing is ~0.36; small vessels add the wall layer (~0.42–0.5 in the first diameter).
+        EXPECT_GT(r.porosity, 0.33);
+        EXPECT_LT(r.porosity, 0.50);
+        // Median of U(1.0, 1.6) mm is 1.3 mm: L/d = 10 mm / 1.3 mm = 7.69, give or take the sample median.
+        EXPECT_NEAR(r.l_over_d, 10.0 / 1.3, 0.35);
+        EXPECT_GT(r.bond_coordination, 4.0);  // g_i = 0.2 mm bonds near neighbours too
+        EXPECT_EQ(r.joints, r.joints_bonded);
+        EXPECT_NEAR(r.bonded_elements_per_ball, 3.0 * r.bond_coordination / 2.0, 1e-12);
+    }
+}
+
+TEST_F(SmallSpecimens, RadiusScalingReachesTheMaterialPressureWithinOnePercent) {
+    for (const Specimen* s : {sphere_, cylinder_})
+        EXPECT_NEAR(s->report.packing_pressure_pa / 1e5, 1.0, 0.01);
+}
+
+TEST_F(SmallSpecimens, ReleasedSpecimenIsAtRestStressFreeAndKeepsItsShape) {
+    for (const Specimen* s : {sphere_, cylinder_}) {
+        const GenesisReport& r = s->report;
+        EXPECT_LT(r.unbalanced_ratio, 1e-3);
+        EXPECT_LT(std::abs(r.residual_pressure_pa), 1e-3 * 1e5);  // flat joints install stress-free
+        EXPECT_EQ(r.escaped, 0u);
+        // Ball density from the bulk density: ρ_ball·ΣV_balls = ρ_bulk·V_specimen.
+        EXPECT_NEAR(r.ball_density_kg_per_m3 * (1.0 - r.porosity), 2650.0, 1e-9 * 2650.0);
+    }
+}
+
+TEST_F(SmallSpecimens, SpecimenFileRoundTripsBitExactly) {
+    const std::string bytes = specimen_bytes(*cylinder_);
+    EXPECT_EQ(specimen_bytes(parse_specimen(bytes, "mem.clb")), bytes);
+}
+
+TEST_F(SmallSpecimens, DamagedSpecimenFilesAreRefusedWithTheReason) {
+    const std::string bytes = specimen_bytes(*sphere_);
+    auto refused = [&](const std::string& b, const std::string& words) {
+        try {
+            parse_specimen(b, "bad.clb");
+            ADD_FAILURE() << "accepted a damaged file (" << words << ")";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("bad.clb"), std::string::npos);
+        }
+    };
+    refused(bytes.substr(0, bytes.size() / 2), "truncated");
+    std::string flipped = bytes;
+    flipped[bytes.size() / 3] ^= 0x10;
+    refused(flipped, "checksum");
+    std::string newer = bytes;
+    newer[8] = 2;  // format version 2
+    refused(newer, "version 2");
+    refused("not a specimen at all, just text", "magic");
+}
+
+TEST(Genesis, SameSeedSameBitsOnOneAndTwoThreadsAndAnotherSeedSamePorosity) {
+    auto build = [](int threads, std::uint64_t seed) {
+        set_thread_count(threads);
+        Specimen s = run_genesis(small(VesselSpec::Shape::Sphere, seed));
+        s.report.wall_time_s = 0.0;  // the only field allowed to differ
+        return s;
+    };
+    const Specimen one = build(1, 1), two = build(2, 1), other = build(2, 2);
+    EXPECT_EQ(specimen_bytes(one), specimen_bytes(two));
+    EXPECT_NE(specimen_bytes(one), specimen_bytes(other));
+    EXPECT_NEAR(one.report.porosity, other.report.porosity, 0.01);
+}
+
+}  // namespace
+}  // namespace crushlab
