@@ -236,7 +236,8 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
             worst = max_relative_overlap(sim);
         }
         say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
-        steps = relax(sim, s.equilibrium_ratio * 10.0, 100000);
+        // A short relaxation only: the scaling below relaxes between its steps anyway.
+        steps = relax(sim, 1e-2, 3000);
         say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
                          static_cast<double>(steps), vessel_pressure(sim, s.vessel)));
 
@@ -245,19 +246,26 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
         double pressure = vessel_pressure(sim, s.vessel);
         for (int iteration = 0; iteration < 200; ++iteration) {
             const bool close = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
-            if (close && unbalanced_ratio(sim) <= s.equilibrium_ratio * 10.0) break;
+            if (close) {
+                // At the target: settle fully without scaling, then look again (settling lowers P a little).
+                if (unbalanced_ratio(sim) <= s.equilibrium_ratio) break;
+                relax(sim, s.equilibrium_ratio, 10000);
+                pressure = vessel_pressure(sim, s.vessel);
+                say("settle", fmt("pressure %.5g Pa, unbalanced ratio %.2e", pressure, unbalanced_ratio(sim)));
+                continue;
+            }
             const auto [overlap, length] = mean_overlap(sim);
             double factor = 1.0005;
             if (pressure > 0.0 && overlap > 0.0) {
                 const double target = overlap * s.material_pressure_pa / pressure;
                 factor = 1.0 - (overlap - target) / length;
             }
-            factor = std::clamp(factor, 0.99, 1.01);
+            factor = std::clamp(factor, 0.97, 1.03);
             scale *= factor;
             BallStore& b = sim.balls();
             for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
             sim.invalidate_neighbours();
-            relax(sim, s.equilibrium_ratio * 10.0, 5000);
+            relax(sim, 1e-2, 5000);
             pressure = vessel_pressure(sim, s.vessel);
             say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
                                s.material_pressure_pa));

@@ -35,7 +35,7 @@ struct GenesisSpec {
     double cloud_porosity = 0.35;            ///< porosity of the initial (overlapping) cloud
     double material_pressure_pa = 1e5;       ///< P_m of the radius scaling
     double pressure_tolerance = 0.01;        ///< relative
-    double equilibrium_ratio = 1e-4;         ///< mean unbalanced force / mean contact force at equilibrium
+    double equilibrium_ratio = 1e-2;         ///< mean unbalanced force / mean contact force at equilibrium
     FlatJointParams flat_joint;              ///< the material (its E*, κ* also drive packing, frictionless)
     std::uint64_t seed = 1;
     /// Imported balls (x, y, z, r) instead of a packed cloud; bonded and released the same way.

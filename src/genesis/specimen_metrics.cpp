@@ -97,19 +97,20 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
     if (v.shape == VesselSpec::Shape::Box) interior_volume = 8.0 * (half.x - layer) * (half.y - layer) * z_inner;
     else if (v.shape == VesselSpec::Shape::Cylinder) interior_volume = std::numbers::pi * r_inner * r_inner * 2.0 * z_inner;
     else interior_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(r_inner, 3);
-    std::size_t interior_balls = 0;
     double interior_solid = 0.0;
     for (std::size_t i = 0; i < n; ++i)
-        if (interior(b.position[i])) { ++interior_balls; interior_solid += ball_volume(b.radius[i]); }
+        if (interior(b.position[i])) interior_solid += ball_volume(b.radius[i]);
     r.interior_porosity = interior_volume > 0.0 ? 1.0 - interior_solid / interior_volume : 0.0;
 
-    // Shells (equal volume) and axial layers (equal thickness), each of at least ~300 interior balls.
-    const int bins = static_cast<int>(std::clamp<std::size_t>(interior_balls / 300, 1, 8));
+    // Shells and axial layers of equal thickness, at least two median diameters thick (ball centres are
+    // counted, so thinner bins would mostly measure where the centres happen to fall), at most 8.
+    const int bins = static_cast<int>(std::clamp(std::floor(std::min(r_inner, z_inner) / layer), 1.0, 8.0));
     std::vector<double> shell_solid(static_cast<std::size_t>(bins), 0.0), shell_volume(static_cast<std::size_t>(bins), 0.0);
     std::vector<double> layer_solid(shell_solid), layer_volume(shell_volume);
     const double exponent = v.shape == VesselSpec::Shape::Cylinder ? 2.0 : 3.0;
     for (int k = 0; k < bins; ++k) {
-        shell_volume[static_cast<std::size_t>(k)] = interior_volume / bins;
+        const double f0 = std::pow(static_cast<double>(k) / bins, exponent), f1 = std::pow(static_cast<double>(k + 1) / bins, exponent);
+        shell_volume[static_cast<std::size_t>(k)] = interior_volume * (f1 - f0);
         const double z0 = -z_inner + 2.0 * z_inner * k / bins, z1 = -z_inner + 2.0 * z_inner * (k + 1) / bins;
         if (v.shape == VesselSpec::Shape::Sphere)
             layer_volume[static_cast<std::size_t>(k)] = std::numbers::pi * (r_inner * r_inner * (z1 - z0) - (z1 * z1 * z1 - z0 * z0 * z0) / 3.0);
@@ -122,7 +123,7 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
         if (!interior(x)) continue;
         const double vol = ball_volume(b.radius[i]);
         if (v.shape != VesselSpec::Shape::Box) {
-            const double f = std::pow(std::min(radial(v, x) / r_inner, 1.0), exponent);
+            const double f = std::min(radial(v, x) / r_inner, 1.0);
             shell_solid[std::min<std::size_t>(static_cast<std::size_t>(f * bins), static_cast<std::size_t>(bins - 1))] += vol;
         }
         const double fz = (x.z + z_inner) / (2.0 * z_inner);

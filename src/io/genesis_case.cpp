@@ -86,7 +86,7 @@ GenesisSpec parse_genesis_case(const std::string& text, const std::string& path)
     s.bulk_density_kg_per_m3 = r.number("bulk_density_kg_per_m3", Range::positive());
     s.cloud_porosity = r.number_or("cloud_porosity", 0.35, {0.2, 0.9, false, false});
     s.material_pressure_pa = r.number_or("material_pressure_pa", 1e5, Range::positive());
-    s.equilibrium_ratio = r.number_or("equilibrium_ratio", 1e-4, {0.0, 0.1, true, false});
+    s.equilibrium_ratio = r.number_or("equilibrium_ratio", 1e-2, {0.0, 0.1, true, false});
     s.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
     const std::string import = r.string_or("import_file", "");
     r.finish();

@@ -121,6 +121,53 @@ TEST_F(Cli, MissingCaseFileAndBadOptionsExitTwo) {
     EXPECT_EQ(threads.status, 2);
 }
 
+const char* kGenesis = R"([genesis]
+vessel = "sphere"
+diameter_m = 0.008
+ball_diameter_min_m = 1.0e-3
+ball_diameter_max_m = 1.6e-3
+bulk_density_kg_per_m3 = 2650.0
+seed = 3
+[flat_joint]
+effective_modulus_pa = 8.0e9
+stiffness_ratio = 3.0
+friction = 0.577
+bond_tensile_strength_pa = 4.0e6
+bond_cohesion_pa = 23.0e6
+bond_friction_angle_deg = 30.0
+installation_gap_m = 2.0e-4
+)";
+
+TEST_F(Cli, GenesisWritesASpecimenThatInfoReads) {
+    const fs::path c = write("g.toml", kGenesis);
+    const fs::path clb = dir_ / "out" / "s.clb";
+    const Result g = crushlab("genesis " + c.string() + " --out " + clb.string() + " --threads 1", dir_);
+    ASSERT_EQ(g.status, 0) << g.err;
+    EXPECT_TRUE(g.out.empty());
+    EXPECT_NE(g.err.find("] bonding "), std::string::npos) << g.err;
+    EXPECT_TRUE(fs::exists(dir_ / "out" / "s.genesis.json"));
+    const Result info = crushlab("info " + clb.string() + " --json", dir_);
+    ASSERT_EQ(info.status, 0) << info.err;
+    for (const char* key : {"\"balls\"", "\"joints\"", "\"porosity\"", "\"l_over_d\"", "\"seed\": 3"})
+        EXPECT_NE(info.out.find(key), std::string::npos) << key << " in " << info.out;
+    // A damaged copy is refused with exit status 2.
+    const std::string bytes = slurp(clb);
+    std::ofstream(dir_ / "cut.clb", std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+    const Result cut = crushlab("info " + (dir_ / "cut.clb").string(), dir_);
+    EXPECT_EQ(cut.status, 2);
+    EXPECT_NE(cut.err.find("truncated"), std::string::npos) << cut.err;
+}
+
+TEST_F(Cli, GenesisWithABadKeyExitsTwoAndWritesNothing) {
+    std::string text = kGenesis;
+    text.replace(text.find("seed = 3"), 8, "sead = 3");
+    const fs::path c = write("bad.toml", text);
+    const Result g = crushlab("genesis " + c.string() + " --out " + (dir_ / "x.clb").string(), dir_);
+    EXPECT_EQ(g.status, 2);
+    EXPECT_NE(g.err.find("genesis.sead"), std::string::npos) << g.err;
+    EXPECT_FALSE(fs::exists(dir_ / "x.clb"));
+}
+
 TEST_F(Cli, BenchPrintsJsonOnStdout) {
     const Result r = crushlab("bench --balls 300 --steps 20 --threads 1", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
