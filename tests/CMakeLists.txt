@@ -29,6 +29,8 @@ gtest_discover_tests(crushlab_tests PROPERTIES LABELS default ENVIRONMENT OMP_WA
 
 add_executable(crushlab_slow_tests
   verification/energy_gas_test.cpp
+  genesis/paper_sphere_test.cpp
 )
 target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main)
+target_compile_definitions(crushlab_slow_tests PRIVATE CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)

@@ -46,7 +46,8 @@ inline LinearForce linear_force(const ContactKinematics& k, double normal_stiffn
         return {{}, false, false};
     }
     const double fn = normal_stiffness_n_per_m * k.overlap_m;
-    Vec3 fs = follow_contact_frame(shear_force_n, old_normal, k.normal, k.mean_rotation_rad);
+    // A zero shear force (a new contact, or a frictionless one) needs no frame rotation: same bits, less work.
+    Vec3 fs = shear_force_n == Vec3{} ? Vec3{} : follow_contact_frame(shear_force_n, old_normal, k.normal, k.mean_rotation_rad);
     fs -= k.shear_increment_m * (normal_stiffness_n_per_m / stiffness_ratio);
     const double limit = friction * fn;
     const double fs_mag2 = norm2(fs);

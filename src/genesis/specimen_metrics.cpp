@@ -24,6 +24,16 @@ namespace {
 
 double ball_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
+/// Volume of a ball of radius r whose centre lies at distance d from the centre of a sphere of radius R,
+/// that lies inside that sphere (the lens of two spheres, closed form).
+double ball_inside_sphere(double R, double r, double d) {
+    if (d + r <= R) return ball_volume(r);
+    if (d >= R + r) return 0.0;
+    if (d + R <= r) return ball_volume(R);
+    return std::numbers::pi * (R + r - d) * (R + r - d) * (d * d + 2.0 * d * r - 3.0 * r * r + 2.0 * d * R + 6.0 * r * R - 3.0 * R * R) /
+           (12.0 * d);
+}
+
 /// Radial coordinate of a point for shells (cylinder: from the axis; sphere and box: from the centre).
 double radial(const VesselSpec& v, const Vec3& x) {
     return v.shape == VesselSpec::Shape::Cylinder ? std::hypot(x.x, x.y) : norm(x);
@@ -99,7 +109,10 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
     else interior_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(r_inner, 3);
     double interior_solid = 0.0;
     for (std::size_t i = 0; i < n; ++i)
-        if (interior(b.position[i])) interior_solid += ball_volume(b.radius[i]);
+        if (v.shape == VesselSpec::Shape::Sphere)  // exact: each ball's lens with the interior sphere
+            interior_solid += ball_inside_sphere(r_inner, b.radius[i], norm(b.position[i]));
+        else if (interior(b.position[i]))
+            interior_solid += ball_volume(b.radius[i]);
     r.interior_porosity = interior_volume > 0.0 ? 1.0 - interior_solid / interior_volume : 0.0;
 
     // Shells and axial layers of equal thickness, at least two median diameters thick (ball centres are
@@ -122,12 +135,24 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
         const Vec3& x = b.position[i];
         if (!interior(x)) continue;
         const double vol = ball_volume(b.radius[i]);
-        if (v.shape != VesselSpec::Shape::Box) {
+        if (v.shape == VesselSpec::Shape::Cylinder) {
             const double f = std::min(radial(v, x) / r_inner, 1.0);
             shell_solid[std::min<std::size_t>(static_cast<std::size_t>(f * bins), static_cast<std::size_t>(bins - 1))] += vol;
         }
         const double fz = (x.z + z_inner) / (2.0 * z_inner);
         layer_solid[std::min<std::size_t>(static_cast<std::size_t>(std::max(fz, 0.0) * bins), static_cast<std::size_t>(bins - 1))] += vol;
+    }
+    if (v.shape == VesselSpec::Shape::Sphere) {
+        // Spherical shells exactly: each ball's volume inside every shell boundary (no centre counting).
+        for (std::size_t i = 0; i < n; ++i) {
+            const double d = norm(b.position[i]);
+            double inside_before = 0.0;
+            for (int k = 0; k < bins; ++k) {
+                const double inside = ball_inside_sphere(r_inner * (k + 1) / bins, b.radius[i], d);
+                shell_solid[static_cast<std::size_t>(k)] += inside - inside_before;
+                inside_before = inside;
+            }
+        }
     }
     r.shell_porosity = v.shape == VesselSpec::Shape::Box ? std::vector<double>{} : bin_porosity(shell_solid, shell_volume);
     r.layer_porosity = bin_porosity(layer_solid, layer_volume);

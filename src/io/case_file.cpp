@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab {
@@ -218,13 +219,7 @@ void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& wall
 }  // namespace
 
 CaseConfig parse_case(const std::string& text, const std::string& path) {
-    toml::table root;
-    try {
-        root = toml::parse(text, path);
-    } catch (const toml::parse_error& e) {
-        throw InputError(path, static_cast<int>(e.source().begin.line), "",
-                         "is not valid TOML: " + std::string(e.description()));
-    }
+    const toml::table root = parse_toml(text, path);
     CaseConfig c;
     c.path = path;
     TableReader r(root, path, "");
@@ -273,12 +268,6 @@ CaseConfig parse_case(const std::string& text, const std::string& path) {
     return c;
 }
 
-CaseConfig load_case(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_case(text.str(), path);
-}
+CaseConfig load_case(const std::string& path) { return parse_case(read_file(path), path); }
 
 }  // namespace crushlab

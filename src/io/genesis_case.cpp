@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "io/case_file.hpp"
+#include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab {
@@ -64,12 +65,7 @@ std::vector<std::array<double, 4>> read_ball_list(const std::string& path) {
 }
 
 GenesisSpec parse_genesis_case(const std::string& text, const std::string& path) {
-    toml::table root;
-    try {
-        root = toml::parse(text, path);
-    } catch (const toml::parse_error& e) {
-        throw InputError(path, static_cast<int>(e.source().begin.line), "", "is not valid TOML: " + std::string(e.description()));
-    }
+    const toml::table root = parse_toml(text, path);
     TableReader top(root, path, "");
     top.string_or("title", "");
     GenesisSpec s;
@@ -103,12 +99,6 @@ GenesisSpec parse_genesis_case(const std::string& text, const std::string& path)
     return s;
 }
 
-GenesisSpec load_genesis_case(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_genesis_case(text.str(), path);
-}
+GenesisSpec load_genesis_case(const std::string& path) { return parse_genesis_case(read_file(path), path); }
 
 }  // namespace crushlab

@@ -1,8 +1,11 @@
 #include "io/run_directory.hpp"
 
+#include "core/error.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -28,6 +31,15 @@ void write_file_atomic(const std::string& path, const std::string& content) {
         std::remove(tmp.c_str());
         throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
     }
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in || std::filesystem::is_directory(path))
+        throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 void make_run_directory(const std::string& path) {

@@ -8,6 +8,9 @@ namespace crushlab {
 /// reader sees either the old file or the whole new one. Throws std::runtime_error on failure.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+/// The whole content of a file. Throws InputError naming the file when it cannot be read.
+std::string read_file(const std::string& path);
+
 /// Creates the run directory (and parents) if needed. Throws std::runtime_error on failure.
 void make_run_directory(const std::string& path);
 

@@ -258,12 +258,6 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     return s;
 }
 
-Specimen read_specimen(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "", "cannot be read (no such file, or no permission)");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return parse_specimen(bytes.str(), path);
-}
+Specimen read_specimen(const std::string& path) { return parse_specimen(read_file(path), path); }
 
 }  // namespace crushlab

@@ -50,6 +50,16 @@ struct Range {
     }
 };
 
+/// Parses TOML text; a syntax error becomes an InputError with the file and line.
+inline toml::table parse_toml(const std::string& text, const std::string& path) {
+    try {
+        return toml::parse(text, path);
+    } catch (const toml::parse_error& e) {
+        throw InputError(path, static_cast<int>(e.source().begin.line), "",
+                         "is not valid TOML: " + std::string(e.description()));
+    }
+}
+
 class TableReader {
 public:
     TableReader(const toml::table& table, std::string file, std::string prefix)

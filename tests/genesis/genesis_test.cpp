@@ -127,3 +127,23 @@ TEST(Genesis, SameSeedSameBitsOnOneAndTwoThreadsAndAnotherSeedSamePorosity) {
 
 }  // namespace
 }  // namespace crushlab
+
+namespace crushlab {
+namespace {
+
+TEST(Genesis, ImportedPackingIsBondedWithTheSameRuleAndDensity) {
+    // Four balls in a row along x, gaps 0, 0.1 mm and 0.3 mm: with g_i = 0.2 mm two joints form.
+    GenesisSpec s = small(VesselSpec::Shape::Box);
+    s.vessel.box_size_m = {0.02, 0.02, 0.02};
+    const double r = 0.5e-3;
+    s.imported = {{0.0, 0, 0, r}, {2 * r, 0, 0, r}, {4 * r + 0.1e-3, 0, 0, r}, {6 * r + 0.4e-3, 0, 0, r}};
+    set_thread_count(1);
+    const Specimen sp = run_genesis(s);
+    EXPECT_EQ(sp.report.balls, 4u);
+    EXPECT_EQ(sp.report.joints, 2u);
+    const double solid = 4 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    EXPECT_NEAR(sp.report.ball_density_kg_per_m3, 2650.0 * 8e-6 / solid, 1e-9 * sp.report.ball_density_kg_per_m3);
+}
+
+}  // namespace
+}  // namespace crushlab

@@ -133,3 +133,33 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace crushlab
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/genesis_case.hpp"
+
+namespace crushlab {
+namespace {
+
+TEST(BallList, ReadsCsvAndPlainXyzrAndNamesTheBadLine) {
+    const auto dir = std::filesystem::temp_directory_path();
+    const auto csv = dir / "crushlab_balls.csv", xyzr = dir / "crushlab_balls.xyzr", bad = dir / "crushlab_bad.xyzr";
+    std::ofstream(csv) << "x_m,y_m,z_m,radius_m\n0,0,0,0.001\n0.002,0,0,0.0015\n";
+    std::ofstream(xyzr) << "# exported\n0 0 0 0.001\n\n0.002 0 0 0.0015  # last\n";
+    std::ofstream(bad) << "0 0 0 0.001\n0.002 0 0\n";
+    const auto a = read_ball_list(csv.string()), b = read_ball_list(xyzr.string());
+    ASSERT_EQ(a.size(), 2u);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(a[1][3], 0.0015);
+    try {
+        read_ball_list(bad.string());
+        FAIL() << "accepted a short row";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.line(), 2);
+        EXPECT_NE(std::string(e.what()).find("four numbers"), std::string::npos);
+    }
+}
+
+}  // namespace
+}  // namespace crushlab
