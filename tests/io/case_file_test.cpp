@@ -163,3 +163,22 @@ TEST(BallList, ReadsCsvAndPlainXyzrAndNamesTheBadLine) {
 
 }  // namespace
 }  // namespace crushlab
+
+namespace crushlab {
+namespace {
+
+TEST(Examples, EveryExampleCaseIsValid) {
+    namespace fs = std::filesystem;
+    std::size_t cases = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(CRUSHLAB_SOURCE_DIR) / "examples")) {
+        if (entry.path().extension() != ".toml") continue;
+        const std::string path = entry.path().string();
+        const bool genesis = entry.path().stem().string().ends_with("_specimen");
+        EXPECT_NO_THROW(genesis ? (void)load_genesis_case(path) : (void)load_case(path)) << path;
+        ++cases;
+    }
+    EXPECT_GE(cases, 7u);
+}
+
+}  // namespace
+}  // namespace crushlab
