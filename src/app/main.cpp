@@ -1,6 +1,9 @@
 /// \file The crushlab command line: parse, call, report. Exit status: 0 success, 1 failure while running,
 /// 2 bad input (nothing written).
 #include <cstdio>
+#include <cstdlib>
+
+#include <unistd.h>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +17,14 @@
 
 int main(int argc, char** argv) {
     using namespace crushlab;
+    // Genesis alternates short parallel loops with serial measures; there idle OpenMP threads should
+    // sleep rather than spin (1:55 instead of 2:08 for the 50 mm sphere; the plain step is 8 % faster
+    // spinning, so only genesis does this — docs/performance.md). libgomp reads the policy when it
+    // loads, so the process re-executes itself once with it set; a user's own setting is left alone.
+    if (argc > 1 && std::string(argv[1]) == "genesis" && !std::getenv("OMP_WAIT_POLICY")) {
+        ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+        ::execv("/proc/self/exe", argv);  // returns only if it failed: carry on with the default policy
+    }
     CLI::App app{"crushlab — discrete element modelling of rock-like breakage with bonded balls", "crushlab"};
     app.set_version_flag("--version", std::string("crushlab ") + CRUSHLAB_VERSION);
     app.require_subcommand(1);

@@ -93,7 +93,7 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
         const Vec3 centroid = (t1 * u.centroid_x_m + t2 * u.centroid_y_m) * radius;
         const Vec3 shear_increment = kin.shear_increment_m + cross(n, centroid) * kin.twist_increment_rad;
         Vec3 shear = carry(t.element_shear_n[slot]) - shear_increment * (ks * area);
-        double normal_force, mx, my;
+        double normal_force = 0.0, mx = 0.0, my = 0.0;
         if (t.element_state[slot] == ElementState::Bonded) {
             const ClosedGapIntegral full = full_gap_integral(g_s, a, c, u);
             normal_force = kn * full.gap_area_m3 * r2;

@@ -1,4 +1,4 @@
-// Slow: the paper's 50 mm gypsum sphere (examples/gypsum/sphere_specimen.toml) — its L/d, and the
+// Slow: the paper's 50 mm gypsum sphere (examples/gypsum/sphere.toml) — its L/d, and the
 // homogeneity and isotropy of its interior (procedures.md §1.7).
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ namespace {
 
 TEST(PaperSphere, LOverDAndAnIsotropicHomogeneousInterior) {
     set_thread_count(0);
-    const GenesisSpec spec = load_genesis_case(std::string(CRUSHLAB_SOURCE_DIR) + "/examples/gypsum/sphere_specimen.toml");
+    const GenesisSpec spec = load_genesis_case(std::string(CRUSHLAB_SOURCE_DIR) + "/examples/gypsum/sphere.toml");
     const Specimen s = run_genesis(spec);
     const GenesisReport& r = s.report;
     RecordProperty("balls", static_cast<int>(r.balls));

@@ -138,6 +138,7 @@ INSTANTIATE_TEST_SUITE_P(
 #include <fstream>
 
 #include "io/genesis_case.hpp"
+#include "io/run_directory.hpp"
 
 namespace crushlab {
 namespace {
@@ -173,7 +174,7 @@ TEST(Examples, EveryExampleCaseIsValid) {
     for (const auto& entry : fs::recursive_directory_iterator(fs::path(CRUSHLAB_SOURCE_DIR) / "examples")) {
         if (entry.path().extension() != ".toml") continue;
         const std::string path = entry.path().string();
-        const bool genesis = entry.path().stem().string().ends_with("_specimen");
+        const bool genesis = read_file(path).find("\n[genesis]") != std::string::npos;
         EXPECT_NO_THROW(genesis ? (void)load_genesis_case(path) : (void)load_case(path)) << path;
         ++cases;
     }
