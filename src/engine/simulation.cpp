@@ -291,37 +291,33 @@ void Simulation::compute_wall_forces() {
 void Simulation::gather_forces() {
     const auto t0 = Clock::now();
     const std::size_t n = balls_.size();
+    // Sums ball i's pair forces through an adjacency in its fixed (partner-id) order: the low bit of an
+    // entry says whether the ball is the pair's second ball (force as stored) or its first (opposite).
+    auto add_pairs = [](std::size_t i, const Adjacency& adj, const std::vector<Vec3>& force,
+                        const std::vector<Vec3>& moment1, const std::vector<Vec3>& moment2, Vec3& f, Vec3& m) {
+        if (i + 1 >= adj.offsets.size()) return;
+        for (std::uint32_t e = adj.offsets[i]; e < adj.offsets[i + 1]; ++e) {
+            const std::uint32_t entry = adj.entries[e];
+            const std::uint32_t k = entry >> 1;
+            if (entry & 1u) {
+                f += force[k];
+                m += moment2[k];
+            } else {
+                f -= force[k];
+                m += moment1[k];
+            }
+        }
+    };
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
-        for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
-            const std::uint32_t entry = adjacency_.entries[e];
-            const std::uint32_t k = entry >> 1;
-            if (entry & 1u) {
-                f += contacts_.force[k];
-                m += contacts_.moment2[k];
-            } else {
-                f -= contacts_.force[k];
-                m += contacts_.moment1[k];
-            }
-        }
+        add_pairs(i, adjacency_, contacts_.force, contacts_.moment1, contacts_.moment2, f, m);
         for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t k = wall_adjacency_.entries[e];
             f += wall_contacts_.force[k];
             m += wall_contacts_.moment[k];
         }
-        if (i + 1 < joint_adjacency_.offsets.size())
-            for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
-                const std::uint32_t entry = joint_adjacency_.entries[e];
-                const std::uint32_t k = entry >> 1;
-                if (entry & 1u) {
-                    f += joints_.force[k];
-                    m += joints_.moment2[k];
-                } else {
-                    f -= joints_.force[k];
-                    m += joints_.moment1[k];
-                }
-            }
+        add_pairs(i, joint_adjacency_, joints_.force, joints_.moment1, joints_.moment2, f, m);
         balls_.force[i] = f;
         balls_.moment[i] = m;
     }
