@@ -83,7 +83,8 @@ void Simulation::compute_joint_forces(double dt) {
     thread_cracks_.resize(static_cast<std::size_t>(threads));
     for (auto& v : thread_cracks_) v.clear();
     double slip = 0.0;
-    std::vector<double> slip_parts((m + kReductionBlock - 1) / kReductionBlock, 0.0);
+    std::vector<double>& slip_parts = joint_slip_parts_;
+    slip_parts.assign((m + kReductionBlock - 1) / kReductionBlock, 0.0);
 #pragma omp parallel num_threads(threads) if (m >= kParallelMin)
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];

@@ -93,7 +93,7 @@ void Simulation::run(std::uint64_t n) {
 
 void Simulation::update_neighbours_if_needed() {
     const auto t0 = Clock::now();
-    const double half_skin = 0.5 * skin();
+    const double half_skin = 0.5 * built_skin_;  // the skin the current list was built with
     bool rebuild = !neighbours_valid_ || reference_positions_.size() != balls_.size() ||
                    wall_reference_points_.size() != walls_.size();
     if (!rebuild) {
@@ -108,6 +108,7 @@ void Simulation::update_neighbours_if_needed() {
     }
     if (rebuild) {
         const double s = skin();
+        built_skin_ = s;
         contacts_.rebuild(find_ball_pairs(balls_, s), balls_.id);
         wall_contacts_.rebuild(find_wall_pairs(balls_, walls_, s), balls_.id);
         mark_joined_pairs();

@@ -125,9 +125,11 @@ private:
     std::vector<CrackEvent> step_cracks_;
     std::vector<std::vector<CrackEvent>> thread_cracks_;
     std::vector<std::uint8_t> joint_delete_;
+    std::vector<double> joint_slip_parts_;        ///< per-block slip work of the last step
     std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild
     std::vector<Vec3> wall_reference_points_;  ///< wall points at the last rebuild
     bool neighbours_valid_ = false;
+    double built_skin_ = 0.0;                  ///< skin of the current neighbour list [m]
     std::vector<std::uint8_t> stress_free_pending_;  ///< walls whose present contacts start at zero force
     double time_ = 0.0;
     double dt_ = 0.0;
