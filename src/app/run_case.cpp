@@ -26,7 +26,7 @@ public:
             switch (h.kind) {
                 case HistoryItem::Kind::Step: add("step", [](const Simulation& s) { return static_cast<double>(s.step_count()); }); break;
                 case HistoryItem::Kind::Time: add("time_s", [](const Simulation& s) { return s.time_s(); }); break;
-                case HistoryItem::Kind::TimeStep: add("time_step_s", [](const Simulation& s) { return const_cast<Simulation&>(s).time_step_s(); }); break;
+                case HistoryItem::Kind::TimeStep: add("time_step_s", [](Simulation& s) { return s.time_step_s(); }); break;
                 case HistoryItem::Kind::KineticEnergy: add("kinetic_energy_j", [](const Simulation& s) { return s.kinetic_energy_j(); }); break;
                 case HistoryItem::Kind::ElasticEnergy: add("elastic_energy_j", [](const Simulation& s) { return s.elastic_energy_j(); }); break;
                 case HistoryItem::Kind::Contacts: add("contacts", [](const Simulation& s) { return static_cast<double>(s.touching_contacts()); }); break;
@@ -74,7 +74,7 @@ public:
         }
     }
     const std::vector<std::string>& columns() const { return columns_; }
-    std::vector<double> sample(const Simulation& s) const {
+    std::vector<double> sample(Simulation& s) const {
         std::vector<double> v;
         v.reserve(samplers_.size());
         for (const auto& f : samplers_) v.push_back(f(s));
@@ -88,7 +88,7 @@ private:
         samplers_.emplace_back(f);
     }
     std::vector<std::string> columns_;
-    std::vector<std::function<double(const Simulation&)>> samplers_;
+    std::vector<std::function<double(Simulation&)>> samplers_;  // the time step may be computed on demand
 };
 
 std::string snapshot_name(std::size_t k) {

@@ -42,16 +42,6 @@ inline Vec3 rotate_by_vector(const Vec3& v, const Vec3& w) {
     return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0 - c));
 }
 
-/// Rotates v by the minimal rotation that takes unit vector from onto unit vector to
-/// (the rotation about from × to). Exact; for from == -to it is undefined and v is returned.
-inline Vec3 rotate_minimal(const Vec3& v, const Vec3& from, const Vec3& to) {
-    const Vec3 axis = cross(from, to);  // |axis| = sin(angle)
-    const double c = dot(from, to);     // cos(angle)
-    if (c <= -1.0 + 1e-15) return v;
-    // Rodrigues with k·sinθ = axis and (1 − cosθ)/sin²θ = 1/(1 + cosθ).
-    return v * c + cross(axis, v) + axis * (dot(axis, v) / (1.0 + c));
-}
-
 /// The rotation that carries vectors stored in a contact's tangent plane from one step's frame to the
 /// next: first the two bodies' mean incremental rotation mean_rotation [rad, axis·angle], then the minimal
 /// rotation taking that rotated old normal onto new_normal. Both rotations are exact, so magnitudes are
@@ -86,6 +76,12 @@ private:
     Vec3 spin_axis_, tilt_axis_;
     double spin_cos_ = 1.0, spin_sin_ = 0.0, tilt_cos_ = 1.0;
 };
+
+/// Rotates v by the minimal rotation that takes unit vector from onto unit vector to (the rotation about
+/// from × to). Exact; for from == -to it is undefined and v is returned.
+inline Vec3 rotate_minimal(const Vec3& v, const Vec3& from, const Vec3& to) {
+    return ContactFrameRotation(from, to, {})(v);
+}
 
 /// Carries one vector with a ContactFrameRotation (see there).
 inline Vec3 follow_contact_frame(const Vec3& v, const Vec3& old_normal, const Vec3& new_normal,

@@ -45,11 +45,17 @@ void Simulation::clear_walls() {
 
 void Simulation::make_wall_contacts_stress_free() {
     update_neighbours_if_needed();
+    set_wall_references(false);
+}
+
+void Simulation::set_wall_references(bool only_pending) {
     for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+        const std::uint32_t w = wall_contacts_.wall[k];
+        if (only_pending && !stress_free_pending_[w]) continue;
         const std::uint32_t i = wall_contacts_.ball[k];
         double gap;
         Vec3 n;
-        if (ball_wall_gap(walls_[wall_contacts_.wall[k]], balls_.position[i], balls_.radius[i], gap, n))
+        if (ball_wall_gap(walls_[w], balls_.position[i], balls_.radius[i], gap, n))
             wall_contacts_.reference_overlap[k] = std::max(0.0, -gap);
     }
 }
@@ -65,16 +71,7 @@ void Simulation::step() {
     update_neighbours_if_needed();
     const double dt = time_step_s();
     if (std::find(stress_free_pending_.begin(), stress_free_pending_.end(), 1) != stress_free_pending_.end()) {
-        // Walls added stress-free take the overlaps present now as their contacts' reference.
-        for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
-            const std::uint32_t w = wall_contacts_.wall[k];
-            if (!stress_free_pending_[w]) continue;
-            const std::uint32_t i = wall_contacts_.ball[k];
-            double gap;
-            Vec3 n;
-            if (ball_wall_gap(walls_[w], balls_.position[i], balls_.radius[i], gap, n))
-                wall_contacts_.reference_overlap[k] = std::max(0.0, -gap);
-        }
+        set_wall_references(true);  // walls added stress-free start from the overlaps present now
         std::fill(stress_free_pending_.begin(), stress_free_pending_.end(), 0);
     }
     compute_contact_forces();

@@ -108,6 +108,9 @@ private:
     void compute_wall_forces();
     void compute_joint_forces(double dt);
     void mark_joined_pairs();
+    /// Makes the present contacts of every wall (or of the walls pending a stress-free start) take
+    /// their current overlap as reference.
+    void set_wall_references(bool only_pending);
     void gather_forces();
     void integrate(double dt);
     void move_walls(double dt);
