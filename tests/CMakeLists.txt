@@ -17,6 +17,9 @@ add_executable(crushlab_tests
   verification/flat_joint_breakage_test.cpp
   io/case_file_test.cpp
   io/cli_test.cpp
+  io/lab_case_test.cpp
+  lab/curves_test.cpp
+  lab/lab_test_test.cpp
 )
 target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main)
 target_include_directories(crushlab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,7 +33,11 @@ gtest_discover_tests(crushlab_tests PROPERTIES LABELS default ENVIRONMENT OMP_WA
 add_executable(crushlab_slow_tests
   verification/energy_gas_test.cpp
   genesis/paper_sphere_test.cpp
+  lab/paper_quick_test.cpp
 )
-target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main)
-target_compile_definitions(crushlab_slow_tests PRIVATE CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(crushlab_slow_tests PRIVATE
+  CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"
+  CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(crushlab_slow_tests crushlab)
 gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)

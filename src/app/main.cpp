@@ -11,9 +11,13 @@
 
 #include "app/bench.hpp"
 #include "app/genesis_command.hpp"
+#include "app/paper.hpp"
 #include "app/run_case.hpp"
+#include "app/run_lab.hpp"
 #include "core/error.hpp"
 #include "io/case_file.hpp"
+#include "io/lab_case.hpp"
+#include "io/run_directory.hpp"
 
 int main(int argc, char** argv) {
     using namespace crushlab;
@@ -37,6 +41,22 @@ int main(int argc, char** argv) {
     run->add_option("--out", run_options.out_dir, "Run directory to write (created if needed)")->required();
     run->add_option("--threads", run_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     run->add_flag("--quiet", quiet, "No progress lines");
+    bool force = false, resume = false;
+    std::string cache_dir;
+    CLI::Option* force_option = run->add_flag("--force", force, "Replace the run directory if it exists");
+    run->add_flag("--resume", resume, "Continue the run directory (a complete run is left as it is)")->excludes(force_option);
+    run->add_option("--cache", cache_dir, "Specimen cache folder (default $CRUSHLAB_CACHE or ~/.cache/crushlab)");
+
+    PaperOptions paper_options;
+    bool paper_force = false, paper_resume = false;
+    CLI::App* paper = app.add_subcommand("paper", "Run the paper's UCS, Brazilian and ball-plane tests and write report.md");
+    paper->add_option("--out", paper_options.out_dir, "Output directory")->required();
+    paper->add_flag("--quick", paper_options.quick, "Small specimens (about 3 minutes; not comparable with the paper)");
+    paper->add_option("--threads", paper_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    CLI::Option* paper_force_option = paper->add_flag("--force", paper_force, "Replace existing sub-runs");
+    paper->add_flag("--resume", paper_resume, "Skip every sub-run whose summary says complete")->excludes(paper_force_option);
+    paper->add_option("--cache", paper_options.cache_dir, "Specimen cache folder");
+    paper->add_flag("--quiet", quiet, "No progress lines");
 
     BenchOptions bench_options;
     CLI::App* bench = app.add_subcommand("bench", "Measure step throughput on a dense random packing (JSON on stdout)");
@@ -74,10 +94,28 @@ int main(int argc, char** argv) {
     }
 
     try {
+        const auto policy = [](bool f, bool r) {
+            return f ? ExistingRun::Replace : r ? ExistingRun::Resume : ExistingRun::Refuse;
+        };
         if (*run) {
-            run_options.progress = !quiet;
-            const CaseConfig config = load_case(case_path);
-            run_case(config, run_options);
+            const std::string text = read_file(case_path);
+            if (is_lab_case_text(text)) {
+                LabRunOptions o;
+                o.out_dir = run_options.out_dir;
+                o.threads = run_options.threads;
+                o.progress = !quiet;
+                o.cache_dir = cache_dir;
+                o.existing = policy(force, resume);
+                run_lab(parse_lab_case(text, case_path), o);
+            } else {
+                run_options.progress = !quiet;
+                run_options.existing = policy(force, resume);
+                run_case(parse_case(text, case_path), run_options);
+            }
+        } else if (*paper) {
+            paper_options.progress = !quiet;
+            paper_options.existing = policy(paper_force, paper_resume);
+            paper_command(paper_options);
         } else if (*genesis) {
             if (*seed_option) genesis_options.seed = genesis_seed;
             genesis_command(genesis_options);

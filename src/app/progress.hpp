@@ -21,8 +21,9 @@ inline std::string format_duration(double s) {
 class Progress {
 public:
     explicit Progress(bool enabled) : enabled_(enabled), start_(Clock::now()), last_(start_) {}
-    /// Reports fraction done (0..1) of the stop criterion after `steps` steps; prints at most once a second.
-    void update(double fraction, unsigned long long steps, bool force = false) {
+    /// Reports fraction done (0..1) of the stop criterion after `steps` steps, with an optional line of
+    /// detail; prints at most once a second. A negative fraction means unknown (no percentage, no ETA).
+    void update(double fraction, unsigned long long steps, bool force = false, const std::string& detail = "") {
         if (!enabled_) return;
         const auto now = Clock::now();
         if (!force && now - last_ < std::chrono::seconds(1)) return;
@@ -30,8 +31,13 @@ public:
         const double elapsed = std::chrono::duration<double>(now - start_).count();
         const double rate = elapsed > 0 ? static_cast<double>(steps) / elapsed : 0.0;
         const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
-        std::fprintf(stderr, "  %5.1f %%  step %llu  %.3g steps/s  elapsed %s  ETA %s\n", 100.0 * fraction, steps,
-                     rate, format_duration(elapsed).c_str(), format_duration(eta).c_str());
+        if (fraction < 0.0)
+            std::fprintf(stderr, "  step %llu  %.3g steps/s  elapsed %s  %s\n", steps, rate, format_duration(elapsed).c_str(),
+                         detail.c_str());
+        else
+            std::fprintf(stderr, "  %5.1f %%  step %llu  %.3g steps/s  elapsed %s  ETA %s%s%s\n", 100.0 * fraction, steps,
+                         rate, format_duration(elapsed).c_str(), format_duration(eta).c_str(), detail.empty() ? "" : "  ",
+                         detail.c_str());
     }
     double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 

@@ -112,7 +112,10 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         return CrackLoad{w.normal_force_n(), dot(w.point_m - w.start_point_m, w.normal)};
     };
 
-    make_run_directory(o.out_dir);
+    if (prepare_run_directory(o.out_dir, o.existing)) {
+        std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
+        return;
+    }
     const std::filesystem::path dir(o.out_dir);
     std::filesystem::create_directories(dir / "vtk");
     // A previous summary would describe another run: remove it before this one starts.

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "io/case_file.hpp"
+#include "io/run_directory.hpp"
 
 namespace crushlab {
 
@@ -10,6 +11,7 @@ struct RunOptions {
     std::string out_dir;     ///< run directory
     int threads = 0;         ///< 0: all cores
     bool progress = true;    ///< progress lines on stderr
+    ExistingRun existing = ExistingRun::Refuse;  ///< what to do with an occupied run directory
 };
 
 /// Runs the case. Writes summary.json, history.csv, vtk/balls_*.vtu and vtk/balls.pvd in out_dir and

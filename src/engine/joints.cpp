@@ -61,6 +61,25 @@ std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
     return n;
 }
 
+void Simulation::adopt_flat_joints(JointTable joints, const FlatJointParams& p) {
+    joint_params_ = p;
+    joints_ = std::move(joints);
+    joint_counts_ = JointCounts{};
+    const std::size_t n = joints_.size();
+    joint_counts_.installed = n;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (joints_.type[k] == JointType::Bonded) ++joint_counts_.bonded;
+        else if (joints_.type[k] == JointType::Gapped) ++joint_counts_.gapped;
+        else ++joint_counts_.slit;
+        if (!joints_.active[k]) ++joint_counts_.deleted;
+        joint_counts_.bonded_elements += joints_.bonded_elements[k];
+    }
+    joint_delete_.assign(n, 0);
+    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size());
+    neighbours_valid_ = false;
+    if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;
+}
+
 void Simulation::mark_joined_pairs() {
     // Both lists are sorted by the ordered id pair: one merge marks the pairs an active joint holds.
     const auto& ids = balls_.id;

@@ -83,6 +83,9 @@ public:
     /// a seeded shuffle, strengths optionally drawn per joint). Replaces any earlier joints; returns the
     /// number installed. Pairs without a joint, and contacts that form later, use the linear model.
     std::size_t install_flat_joints(const FlatJointParams& p);
+    /// Takes over joints built elsewhere (a specimen file), with their full state; ball indices refer to
+    /// the present ball order. The counts are rebuilt from the table (installed = its size).
+    void adopt_flat_joints(JointTable joints, const FlatJointParams& p);
     const JointTable& joints() const { return joints_; }
     JointTable& joints() { return joints_; }
     const FlatJointParams& flat_joint_params() const { return joint_params_; }

@@ -64,10 +64,7 @@ std::vector<std::array<double, 4>> read_ball_list(const std::string& path) {
     return balls;
 }
 
-GenesisSpec parse_genesis_case(const std::string& text, const std::string& path) {
-    const toml::table root = parse_toml(text, path);
-    TableReader top(root, path, "");
-    top.string_or("title", "");
+GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::string& import_path) {
     GenesisSpec s;
     const toml::table* g = top.table("genesis");
     if (!g) top.fail("genesis", nullptr, "is required: a [genesis] table with the vessel and the ball sizes");
@@ -84,18 +81,28 @@ GenesisSpec parse_genesis_case(const std::string& text, const std::string& path)
     s.material_pressure_pa = r.number_or("material_pressure_pa", 1e5, Range::positive());
     s.equilibrium_ratio = r.number_or("equilibrium_ratio", 1e-2, {0.0, 0.1, true, false});
     s.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
-    const std::string import = r.string_or("import_file", "");
-    r.finish();
-    if (!import.empty()) {
+    import_path.clear();
+    if (const std::string import = r.string_or("import_file", ""); !import.empty()) {
         std::filesystem::path p(import);
         if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
-        s.imported = read_ball_list(p.string());
+        import_path = p.string();
     }
+    r.finish();
     const toml::table* fj = top.table("flat_joint");
     if (!fj) top.fail("flat_joint", nullptr, "is required: the [flat_joint] material that bonds the specimen");
     s.flat_joint = read_flat_joint_table(TableReader(*fj, path, "flat_joint"));
     s.flat_joint.seed = s.seed;
+    return s;
+}
+
+GenesisSpec parse_genesis_case(const std::string& text, const std::string& path) {
+    const toml::table root = parse_toml(text, path);
+    TableReader top(root, path, "");
+    top.string_or("title", "");
+    std::string import;
+    GenesisSpec s = read_genesis_tables(top, path, import);
     top.finish();
+    if (!import.empty()) s.imported = read_ball_list(import);  // only once every key is valid
     return s;
 }
 

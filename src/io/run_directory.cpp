@@ -48,4 +48,38 @@ void make_run_directory(const std::string& path) {
     if (ec) throw std::runtime_error("cannot create run directory " + path + ": " + ec.message());
 }
 
+bool prepare_run_directory(const std::string& path, ExistingRun policy) {
+    namespace fs = std::filesystem;
+    const fs::path dir(path);
+    std::error_code ec;
+    const bool exists = fs::exists(dir, ec);
+    if (exists && !fs::is_directory(dir, ec)) throw InputError(path, 0, "--out", "exists and is not a directory");
+    const bool has_content = exists && !fs::is_empty(dir, ec);
+    if (has_content) {
+        const bool ours = fs::exists(dir / ".crushlab-run") || fs::exists(dir / "summary.json");
+        if (policy == ExistingRun::Refuse)
+            throw InputError(path, 0, "--out",
+                             "exists and is not empty: give --force to replace it, --resume to continue it, or another "
+                             "directory");
+        if (policy == ExistingRun::Replace) {
+            if (!ours)
+                throw InputError(path, 0, "--out",
+                                 "is not a crushlab run directory (no .crushlab-run or summary.json): refusing to "
+                                 "replace it with --force");
+            fs::remove_all(dir, ec);
+            if (ec) throw std::runtime_error("cannot remove " + path + ": " + ec.message());
+        } else {
+            const fs::path summary = dir / "summary.json";
+            if (fs::exists(summary)) {
+                const std::string text = read_file(summary.string());
+                if (text.find("\"status\": \"complete\"") != std::string::npos) return true;
+            }
+            return false;
+        }
+    }
+    make_run_directory(path);
+    write_file_atomic((dir / ".crushlab-run").string(), "crushlab run directory\n");
+    return false;
+}
+
 }  // namespace crushlab

@@ -14,4 +14,13 @@ std::string read_file(const std::string& path);
 /// Creates the run directory (and parents) if needed. Throws std::runtime_error on failure.
 void make_run_directory(const std::string& path);
 
+/// What to do with a run directory that already has content.
+enum class ExistingRun { Refuse, Replace, Resume };
+
+/// Prepares a run directory before a run writes into it. Absent or empty: created, with a `.crushlab-run`
+/// marker. With content: Refuse throws InputError (give --force or --resume); Replace empties it, but only
+/// if it is a crushlab run directory (the marker or a summary.json), else InputError; Resume keeps it.
+/// Returns true when it holds a summary.json whose status is "complete" (a resumed run has nothing to do).
+bool prepare_run_directory(const std::string& path, ExistingRun policy);
+
 }  // namespace crushlab

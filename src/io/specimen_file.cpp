@@ -10,10 +10,6 @@
 #include "io/run_directory.hpp"
 
 namespace crushlab {
-namespace {
-
-constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'B'};
-constexpr std::size_t kHeader = 8 + 4 + 4 + 8;  // magic, version, flags, payload size
 
 std::uint64_t fnv1a(const char* data, std::size_t n) {
     std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -23,6 +19,11 @@ std::uint64_t fnv1a(const char* data, std::size_t n) {
     }
     return h;
 }
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'B'};
+constexpr std::size_t kHeader = 8 + 4 + 4 + 8;  // magic, version, flags, payload size
 
 class Writer {
 public:

@@ -12,6 +12,9 @@ namespace crushlab {
 /// The current format version; files of a newer or unknown version are refused.
 inline constexpr std::uint32_t kSpecimenFormatVersion = 1;
 
+/// 64-bit FNV-1a hash of bytes (the file checksum and the specimen cache key).
+std::uint64_t fnv1a(const char* data, std::size_t n);
+
 /// Serialises the specimen (bit-exact doubles) to the file's bytes.
 std::string specimen_bytes(const Specimen& s);
 /// Writes it to path through a temporary file renamed on success.

@@ -126,6 +126,16 @@ public:
         if (norm(v) == 0.0) fail(key, n, "must be a non-zero direction");
         return normalized(v);
     }
+    /// An array of numbers, each in range; fallback when absent.
+    std::vector<double> numbers_or(const std::string& key, const std::vector<double>& fallback, Range range) {
+        const toml::node* n = node(key);
+        if (!n) return fallback;
+        const toml::array* a = n->as_array();
+        if (!a) fail(key, n, "must be an array of numbers " + range.describe() + " (got " + type_name(*n) + ")");
+        std::vector<double> out;
+        for (const toml::node& e : *a) out.push_back(checked_number(key, e, range));
+        return out;
+    }
     std::vector<std::string> strings_or(const std::string& key) {
         const toml::node* n = node(key);
         std::vector<std::string> out;

@@ -138,6 +138,7 @@ INSTANTIATE_TEST_SUITE_P(
 #include <fstream>
 
 #include "io/genesis_case.hpp"
+#include "io/lab_case.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
@@ -174,11 +175,14 @@ TEST(Examples, EveryExampleCaseIsValid) {
     for (const auto& entry : fs::recursive_directory_iterator(fs::path(CRUSHLAB_SOURCE_DIR) / "examples")) {
         if (entry.path().extension() != ".toml") continue;
         const std::string path = entry.path().string();
-        const bool genesis = read_file(path).find("\n[genesis]") != std::string::npos;
-        EXPECT_NO_THROW(genesis ? (void)load_genesis_case(path) : (void)load_case(path)) << path;
+        const std::string text = read_file(path);
+        const bool lab = is_lab_case_text(text);
+        const bool genesis = !lab && text.find("\n[genesis]") != std::string::npos;
+        EXPECT_NO_THROW(lab ? (void)load_lab_case(path) : genesis ? (void)load_genesis_case(path) : (void)load_case(path))
+            << path;
         ++cases;
     }
-    EXPECT_GE(cases, 7u);
+    EXPECT_GE(cases, 10u);
 }
 
 }  // namespace

@@ -168,6 +168,39 @@ TEST_F(Cli, GenesisWithABadKeyExitsTwoAndWritesNothing) {
     EXPECT_FALSE(fs::exists(dir_ / "x.clb"));
 }
 
+TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
+    // An 8 mm sphere crushed at 0.2 m/s: genesis on the first run, the cache on the second.
+    const fs::path c = write("bp.toml", std::string("[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n") + kGenesis);
+    const std::string cache = " --cache " + (dir_ / "cache").string();
+    const fs::path out = dir_ / "bp";
+    const Result first = crushlab("run " + c.string() + " --out " + out.string() + " --threads 1" + cache, dir_);
+    ASSERT_EQ(first.status, 0) << first.err;
+    EXPECT_NE(first.err.find("built now"), std::string::npos) << first.err;
+    const std::string summary = slurp(out / "summary.json"), history = slurp(out / "history.csv");
+    for (const char* key : {"\"test\": \"ball_plane\"", "\"status\": \"complete\"", "\"peak_force_n\"", "\"stiffness_n_per_m\"",
+                            "\"initial_stiffness_n_per_m\"", "\"displacement_at_peak_m\"", "\"first_crack_force_n\"",
+                            "\"crack_onset_1pct_force_n\"", "\"crack_onset_10pct_force_n\"", "\"wall_seconds\"",
+                            "\"ball_steps_per_second\"", "\"time_step_s\"", "\"crushlab_version\"", "\"stages\""})
+        EXPECT_NE(summary.find(key), std::string::npos) << key;
+    EXPECT_TRUE(fs::exists(out / "vtk" / "balls_final.vtu"));
+    EXPECT_NE(slurp(out / "history.csv").find("step,time_s,displacement_m,axial_strain,force_n"), std::string::npos);
+    // The occupied directory is refused (exit 2, untouched), kept with --resume, replaced with --force.
+    const Result again = crushlab("run " + c.string() + " --out " + out.string() + cache, dir_);
+    EXPECT_EQ(again.status, 2);
+    EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+    EXPECT_EQ(slurp(out / "summary.json"), summary);
+    const Result resumed = crushlab("run " + c.string() + " --out " + out.string() + " --resume" + cache, dir_);
+    EXPECT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("nothing to do"), std::string::npos) << resumed.err;
+    const Result forced = crushlab("run " + c.string() + " --out " + out.string() + " --force --threads 2" + cache, dir_);
+    ASSERT_EQ(forced.status, 0) << forced.err;
+    EXPECT_NE(forced.err.find("from the cache"), std::string::npos) << forced.err;
+    // The cached specimen gives the same run, bit for bit, on 2 threads as on 1.
+    EXPECT_EQ(slurp(out / "history.csv"), history);
+    const auto peak = [](const std::string& s) { return s.substr(s.find("\"peak_force_n\""), 40); };
+    EXPECT_EQ(peak(slurp(out / "summary.json")), peak(summary));
+}
+
 TEST_F(Cli, BenchPrintsJsonOnStdout) {
     const Result r = crushlab("bench --balls 300 --steps 20 --threads 1", dir_);
     ASSERT_EQ(r.status, 0) << r.err;

@@ -1,0 +1,182 @@
+#include "app/paper.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "app/embedded.hpp"
+#include "app/progress.hpp"
+#include "app/run_lab.hpp"
+#include "core/error.hpp"
+
+namespace crushlab {
+namespace {
+
+const char* const kTests[] = {"ucs", "brazilian", "ball_plane"};
+
+/// Replaces the one line that starts with `key =` in text (the quick specimens' sizes).
+std::string replace_line(std::string text, const std::string& key, const std::string& value) {
+    const std::string head = "\n" + key + " = ";
+    const auto at = text.find(head);
+    if (at == std::string::npos) throw std::logic_error("paper case without " + key);
+    const auto end = text.find('\n', at + 1);
+    return text.replace(at + 1, end - at - 1, key + " = " + value);
+}
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+/// A table row: property, reference, ours, deviation in per cent (or an absolute difference).
+std::string row(const std::string& name, double reference, double ours, double scale, const char* unit,
+                bool absolute = false) {
+    std::string dev;
+    if (absolute) dev = fmt("%+.3f", ours - reference);
+    else if (reference != 0.0) dev = fmt("%+.1f %%", 100.0 * (ours - reference) / reference);
+    return "| " + name + " | " + fmt("%.4g", reference * scale) + " " + unit + " | " + fmt("%.4g", ours * scale) + " " +
+           unit + " | " + dev + " |\n";
+}
+
+double num(const nlohmann::json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : 0.0; }
+
+}  // namespace
+
+std::string paper_case_text(const std::string& test, bool quick) {
+    std::string text = embedded_file("examples/gypsum/" + test + ".toml");
+    if (text.empty()) throw std::logic_error("no embedded case for " + test);
+    if (!quick) return text;
+    // Quick: the same material and rules on small specimens (L/d about 12–16), not comparable with the paper.
+    const std::string note = "# QUICK VARIANT written by `crushlab paper --quick`: small specimen, not comparable with the paper.\n";
+    if (test == "ucs") {
+        text = replace_line(text, "diameter_m", "0.016");
+        text = replace_line(text, "height_m", "0.032");
+    } else if (test == "brazilian") {
+        text = replace_line(text, "diameter_m", "0.02");
+        text = replace_line(text, "height_m", "0.01");
+    } else {
+        text = replace_line(text, "diameter_m", "0.02");
+    }
+    return note + text;
+}
+
+std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool quick) {
+    const nlohmann::json& ucs = s["ucs"];
+    const nlohmann::json& bz = s["brazilian"];
+    const nlohmann::json& bp = s["ball_plane"];
+    const nlohmann::json& t4 = t["numerical_table4"];
+    const nlohmann::json& t1 = t["laboratory_table1"];
+    const nlohmann::json& bpn = t["ball_plane_numerical"];
+    const nlohmann::json& bpl = t["ball_plane_laboratory"];
+    std::string r = "# crushlab: the paper's tests on its calibrated gypsum\n\n";
+    r += "Reference: " + t["source"].get<std::string>() + ". Material: the paper's Table 3 (E* 8 GPa, κ* 3, μ 0.577, "
+         "σ_c 4 MPa, c 23 MPa, φ 30°), no tuning. crushlab " CRUSHLAB_VERSION ".\n\n";
+    if (quick)
+        r += "**QUICK RUN: small specimens (a few thousand balls, L/d well below the paper's 38.5). These numbers are a "
+             "smoke test and are not comparable with the paper.**\n\n";
+    r += "| run | balls | joints | L/d | steps | time step | wall time | ball-steps/s | threads | stop |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const char* name : kTests) {
+        const nlohmann::json& j = s[name];
+        r += std::string("| ") + name + " | " + std::to_string(j["balls"].get<std::size_t>()) + " | " +
+             std::to_string(j["joints"].get<std::size_t>()) + " | " + fmt("%.1f", j["specimen"]["l_over_d"].get<double>()) +
+             " | " + std::to_string(j["steps"].get<std::uint64_t>()) + " | " + fmt("%.3g s", num(j, "time_step_s")) + " | " +
+             format_duration(num(j, "wall_seconds")) + " | " + fmt("%.3g", num(j, "ball_steps_per_second")) + " | " +
+             std::to_string(j["threads"].get<int>()) + " | " + j["stop_reason"].get<std::string>() + " |\n";
+    }
+    const std::string head = "| property | paper | crushlab | deviation |\n|---|---|---|---|\n";
+    r += "\n## Table 4: against the paper's numerical material (PFC3D)\n\n" + head;
+    r += row("UCS", t4["ucs_pa"], num(ucs, "ucs_pa"), 1e-6, "MPa");
+    r += row("Young's modulus E (secant at 50 %)", t4["young_modulus_pa"], num(ucs, "young_modulus_pa"), 1e-9, "GPa");
+    r += row("Poisson's ratio ν (measurement spheres)", t4["poisson_ratio"], num(ucs, "poisson_ratio"), 1.0, "", true);
+    r += row("tensile strength σ_t (Brazilian)", t4["tensile_strength_pa"], num(bz, "tensile_strength_pa"), 1e-6, "MPa");
+    r += "\n## Table 1: against the laboratory gypsum\n\n" + head;
+    r += row("UCS", t1["ucs_pa"], num(ucs, "ucs_pa"), 1e-6, "MPa");
+    r += row("Young's modulus E", t1["young_modulus_pa"], num(ucs, "young_modulus_pa"), 1e-9, "GPa");
+    r += row("Poisson's ratio ν", t1["poisson_ratio"], num(ucs, "poisson_ratio"), 1.0, "", true);
+    r += row("tensile strength σ_t", t1["tensile_strength_pa"], num(bz, "tensile_strength_pa"), 1e-6, "MPa");
+    r += "\nAlso measured: tangent modulus (25–50 % of peak) " + fmt("%.4g GPa", num(ucs, "young_modulus_tangent_pa") * 1e-9) +
+         ", ν from the lateral-surface balls " + fmt("%.3f", num(ucs, "poisson_ratio_surface")) + ", axial strain at peak " +
+         fmt("%.4g", num(ucs, "axial_strain_at_peak")) + "; Brazilian cracks at the peak within D/6 of the loaded diameter: " +
+         fmt("%.0f %%", 100.0 * num(bz, "central_band_share_at_peak")) + " of " + fmt("%.0f", num(bz, "cracks_at_peak")) + ".\n";
+
+    r += "\n## Ball–plane test of the sphere\n\n| property | paper (PFC3D) | laboratory | crushlab | deviation from the paper's model |\n|---|---|---|---|---|\n";
+    auto bp_row = [&](const std::string& name, double numerical, double lab, double ours, double scale, const char* unit) {
+        auto cell = [&](double v) { return v > 0 ? fmt("%.4g", v * scale) + " " + unit : std::string("—"); };
+        const std::string dev = numerical > 0 ? fmt("%+.1f %%", 100.0 * (ours - numerical) / numerical) : "—";
+        r += "| " + name + " | " + cell(numerical) + " | " + cell(lab) + " | " + cell(ours) + " | " + dev + " |\n";
+    };
+    bp_row("peak force", bpn["peak_force_n"], bpl["peak_force_n"], num(bp, "peak_force_n"), 1e-3, "kN");
+    bp_row("main-stage stiffness (30–80 % of peak)", bpn["stiffness_n_per_m"], bpl["stiffness_n_per_m"],
+           num(bp, "stiffness_n_per_m"), 1e-6, "kN/mm");
+    bp_row("initial-stage stiffness (< 30 % of peak)", 0, bpl["initial_stiffness_n_per_m"],
+           num(bp, "initial_stiffness_n_per_m"), 1e-6, "kN/mm");
+    bp_row("displacement at peak", 0, 0, num(bp, "displacement_at_peak_m"), 1e3, "mm");
+    bp_row("force at the first element break", 0, 0, num(bp, "first_crack_force_n"), 1e-3, "kN");
+    bp_row("force at 1 % of the cracks at peak", 0, 0, num(bp, "crack_onset_1pct_force_n"), 1e-3, "kN");
+    bp_row("force at 10 % of the cracks at peak", 0, 0, num(bp, "crack_onset_10pct_force_n"), 1e-3, "kN");
+    const double peak = num(bp, "peak_force_n");
+    r += "\nThe laboratory saw the first visible cracks at about " +
+         fmt("%.0f %%", 100.0 * bpl["first_visible_crack_fraction_of_peak"].get<double>()) +
+         " of the peak; the count reaches 10 % of its value at the peak at " +
+         fmt("%.0f %%", peak > 0 ? 100.0 * num(bp, "crack_onset_10pct_force_n") / peak : 0.0) +
+         " of our peak (an indication only: a single element break is far below what an eye sees).\n";
+    const double tension = bp["cracks"]["tension"].get<double>(), shear = bp["cracks"]["shear"].get<double>();
+    r += "\nCracks at the end: " + fmt("%.0f", tension) + " tension, " + fmt("%.0f", shear) + " shear (" +
+         fmt("%.1f %%", tension + shear > 0 ? 100.0 * tension / (tension + shear) : 0.0) +
+         " in tension; the paper: most broken bonds failed in tension).\n";
+    if (bp.contains("stages")) {
+        r += "\n### Load stages\n\n| stage | force | reached | displacement | tension cracks | shear cracks |\n|---|---|---|---|---|---|\n";
+        for (const nlohmann::json& st : bp["stages"])
+            r += "| " + st["label"].get<std::string>() + " | " + fmt("%.4g kN", st["force_n"].get<double>() * 1e-3) + " | " +
+                 (st["reached"].get<bool>() ? "yes" : "not reached") + " | " +
+                 fmt("%.4g mm", st["displacement_m"].get<double>() * 1e3) + " | " +
+                 std::to_string(st["cracks"]["tension"].get<std::size_t>()) + " | " +
+                 std::to_string(st["cracks"]["shear"].get<std::size_t>()) + " |\n";
+    }
+    r += "\n## Quasi-static checks\n\n| run | closing speed | max |F_top − F_bottom| / F_peak up to the peak |\n|---|---|---|\n";
+    for (const char* name : kTests)
+        r += std::string("| ") + name + " | " + fmt("%.4g m/s", num(s[name], "closing_speed_m_per_s")) + " | " +
+             fmt("%.2f %%", 100.0 * num(s[name], "force_imbalance_to_peak")) + " |\n";
+    r += "\nThe ball–plane test has a fixed bottom plate, so its imbalance includes the wave transit by design; the "
+         "speed checks are in docs/validation.md.\n\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
+         "history.csv, cracks.csv, vtk/); the cases that ran: `cases/`.\n";
+    return r;
+}
+
+void paper_command(const PaperOptions& o) {
+    namespace fs = std::filesystem;
+    const fs::path dir(o.out_dir);
+    if (o.existing == ExistingRun::Refuse && fs::exists(dir) && !fs::is_empty(dir))
+        throw InputError(o.out_dir, 0, "--out",
+                         "exists and is not empty: give --force to replace it, --resume to continue it, or another directory");
+    fs::create_directories(dir / "cases");
+    const auto start = std::chrono::steady_clock::now();
+    nlohmann::json summaries;
+    for (const char* test : kTests) {
+        const std::string text = paper_case_text(test, o.quick);
+        const std::string case_path = (dir / "cases" / (std::string(test) + ".toml")).string();
+        write_file_atomic(case_path, text);
+        const LabCase c = parse_lab_case(text, case_path);
+        LabRunOptions lo;
+        lo.out_dir = (dir / test).string();
+        lo.threads = o.threads;
+        lo.progress = o.progress;
+        lo.cache_dir = o.cache_dir;
+        lo.existing = o.existing;
+        if (o.progress) std::fprintf(stderr, "== crushlab paper: %s%s ==\n", test, o.quick ? " (quick)" : "");
+        summaries[test] = run_lab(c, lo);
+    }
+    const nlohmann::json targets = nlohmann::json::parse(embedded_file("data/reference/targets.json"));
+    write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick));
+    if (o.progress) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "crushlab paper: wrote %s in %s\n", (dir / "report.md").string().c_str(), format_duration(t).c_str());
+    }
+}
+
+}  // namespace crushlab

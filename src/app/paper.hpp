@@ -1,0 +1,30 @@
+#pragma once
+/// \file `crushlab paper`: the paper's three lab tests on its calibrated gypsum, and report.md beside the
+/// paper's tables.
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "io/run_directory.hpp"
+
+namespace crushlab {
+
+struct PaperOptions {
+    std::string out_dir;
+    bool quick = false;          ///< small specimens (not comparable with the paper), for smoke tests
+    int threads = 0;
+    std::string cache_dir;
+    ExistingRun existing = ExistingRun::Refuse;
+    bool progress = true;
+};
+
+/// Writes out_dir/cases/*.toml (what ran), out_dir/{ucs,brazilian,ball_plane}/ and out_dir/report.md.
+void paper_command(const PaperOptions& o);
+
+/// The report from the three summaries (keyed by test name) and the reference figures (targets.json).
+std::string paper_report(const nlohmann::json& summaries, const nlohmann::json& targets, bool quick);
+
+/// The case text of a paper test ("ucs", "brazilian", "ball_plane"), full size or quick.
+std::string paper_case_text(const std::string& test, bool quick);
+
+}  // namespace crushlab

@@ -1,0 +1,153 @@
+#include "app/run_lab.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "app/progress.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "io/crack_log.hpp"
+#include "io/csv_writer.hpp"
+#include "io/specimen_cache.hpp"
+#include "io/specimen_file.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace crushlab {
+
+Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source) {
+    if (!c.specimen_file.empty()) {
+        Specimen s = read_specimen(c.specimen_file);
+        const VesselSpec::Shape need =
+            c.test.kind == LabTestKind::BallPlane ? VesselSpec::Shape::Sphere : VesselSpec::Shape::Cylinder;
+        if (s.vessel.shape != need)
+            throw InputError(c.path, 0, "test.specimen_file",
+                             c.specimen_file + " is not a " + (need == VesselSpec::Shape::Sphere ? "sphere" : "cylinder") +
+                                 " specimen, which the " + lab_test_name(c.test.kind) + " test needs");
+        source = c.specimen_file;
+        return s;
+    }
+    const std::string path = cached_specimen_path(*c.genesis, cache_dir);
+    const auto start = std::chrono::steady_clock::now();
+    bool from_cache = false;
+    if (progress && !std::filesystem::exists(path))
+        std::fprintf(stderr, "building the specimen (genesis; cached afterwards as %s)\n", path.c_str());
+    Specimen s = obtain_specimen(*c.genesis, cache_dir, [&](const std::string& stage, const std::string& detail) {
+        if (!progress) return;
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
+    }, from_cache);
+    if (progress)
+        std::fprintf(stderr, "specimen %s: %zu balls, %zu joints, L/d %.2f (%s)\n", path.c_str(), s.balls.size(),
+                     s.joints.size(), s.report.l_over_d, from_cache ? "from the cache" : "built now");
+    source = path;
+    return s;
+}
+
+nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
+    namespace fs = std::filesystem;
+    const fs::path dir(o.out_dir);
+    // Refuse an occupied directory before any work.
+    if (o.existing != ExistingRun::Replace && fs::exists(dir) && !fs::is_empty(dir)) {
+        if (prepare_run_directory(o.out_dir, o.existing)) {
+            if (o.progress) std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
+            return nlohmann::json::parse(read_file((dir / "summary.json").string()));
+        }
+        if (o.progress)
+            std::fprintf(stderr, "%s: incomplete; this version has no checkpoints yet, so the run restarts from the "
+                                 "beginning\n", o.out_dir.c_str());
+    }
+    set_thread_count(o.threads);
+    std::string source;
+    const Specimen specimen = lab_specimen(c, o.cache_dir, o.progress, source);
+
+    SimulationSettings settings = c.settings;
+    settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
+    Simulation sim(settings);
+    for (const BallSpec& b : specimen.balls) sim.balls().add(b);
+    sim.adopt_flat_joints(specimen.joints, specimen.material);
+    LabTest test(c.test, specimen.vessel);
+    test.setup(sim);
+
+    prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
+    fs::create_directories(dir / "vtk");
+    CsvWriter history((dir / "history.csv").string(), test.columns());
+    CrackLogWriter cracks((dir / "cracks.csv").string());
+    PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
+    nlohmann::json snapshots = nlohmann::json::array();
+    auto snapshot = [&](const std::string& label) {
+        if (!c.vtk) return;
+        const std::string name = "balls_" + label + ".vtu";
+        write_balls_vtu((dir / "vtk" / name).string(), sim.balls());
+        pvd.add(sim.time_s(), name);
+        snapshots.push_back({{"label", label}, {"file", "vtk/" + name}, {"step", sim.step_count()}});
+    };
+
+    const char* name = lab_test_name(c.test.kind);
+    if (o.progress)
+        std::fprintf(stderr, "crushlab %s test %s: %zu balls, %zu joints, closing speed %.4g m/s, %d threads\n", name,
+                     c.path.c_str(), sim.balls().size(), sim.joints().size(), test.closing_speed_m_per_s(), thread_count());
+    const auto start = std::chrono::steady_clock::now();
+    Progress progress(o.progress);
+    snapshot("initial");
+    history.row(test.sample());
+    while (!test.done()) {
+        test.step(sim);
+        if (!sim.step_cracks().empty()) {
+            const auto [force, travel] = test.current_load(sim);
+            cracks.write(sim.step_cracks(), CrackLoad{force, travel});
+        }
+        if (test.sampled()) history.row(test.sample());
+        if (const auto label = test.snapshot_request()) snapshot(*label);
+        progress.update(-1.0, sim.step_count(), false, test.describe());
+    }
+    history.flush();
+    cracks.flush();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    nlohmann::json j;
+    j["status"] = "complete";
+    j["test"] = name;
+    j["crushlab_version"] = CRUSHLAB_VERSION;
+    j["case"] = c.path;
+    j["title"] = c.title;
+    j["stop_reason"] = test.stop_reason();
+    j["balls"] = sim.balls().size();
+    j["joints"] = sim.joints().size();
+    j["steps"] = sim.step_count();
+    j["time_s"] = sim.time_s();
+    j["time_step_s"] = sim.time_step_s();
+    j["damping"] = settings.damping;
+    j["wall_seconds"] = wall_s;
+    j["ball_steps_per_second"] = wall_s > 0 ? static_cast<double>(sim.step_count() * sim.balls().size()) / wall_s : 0.0;
+    j["threads"] = thread_count();
+    j["cracks"] = {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}};
+    for (const auto& [key, value] : test.results()) j[key] = value;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const LabStage& s : test.stages())
+        stages.push_back({{"label", s.label}, {"force_n", s.level_n}, {"reached", s.reached}, {"step", s.step},
+                          {"displacement_m", s.displacement_m},
+                          {"cracks", {{"tension", s.cracks_tension}, {"shear", s.cracks_shear}}}});
+    if (!stages.empty()) j["stages"] = stages;
+    j["specimen"] = {{"source", source},
+                     {"l_over_d", specimen.report.l_over_d},
+                     {"porosity", specimen.report.porosity},
+                     {"seed", specimen.report.seed},
+                     {"diameter_m", specimen.vessel.diameter_m},
+                     {"height_m", specimen.vessel.height_m}};
+    j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
+                    {"crack_rows", cracks.rows()}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
+                    {"snapshots", snapshots}};
+    write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    if (o.progress)
+        std::fprintf(stderr, "done (%s): %llu steps in %s, %.3g ball-steps/s; %zu tension and %zu shear cracks. "
+                             "Results in %s\n",
+                     test.stop_reason().c_str(), static_cast<unsigned long long>(sim.step_count()),
+                     format_duration(wall_s).c_str(), j["ball_steps_per_second"].get<double>(),
+                     sim.joint_counts().cracks_tension, sim.joint_counts().cracks_shear, o.out_dir.c_str());
+    return j;
+}
+
+}  // namespace crushlab

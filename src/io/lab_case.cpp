@@ -1,0 +1,87 @@
+#include "io/lab_case.hpp"
+
+#include <filesystem>
+
+#include "io/genesis_case.hpp"
+#include "io/run_directory.hpp"
+#include "io/toml_reader.hpp"
+
+namespace crushlab {
+
+GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::string& import_path);  // genesis_case.cpp
+
+bool is_lab_case_text(const std::string& text) {
+    return text.rfind("[test]", 0) == 0 || text.find("\n[test]") != std::string::npos;
+}
+
+LabCase parse_lab_case(const std::string& text, const std::string& path) {
+    const toml::table root = parse_toml(text, path);
+    TableReader top(root, path, "");
+    LabCase c;
+    c.path = path;
+    c.title = top.string_or("title", "");
+    const toml::table* t = top.table("test");
+    if (!t) top.fail("test", nullptr, "is required: a [test] table naming the lab test");
+    TableReader r(*t, path, "test");
+    LabTestSpec& s = c.test;
+    const std::string kind = r.string("kind", {"ucs", "brazilian", "ball_plane"});
+    s.kind = kind == "ucs" ? LabTestKind::Ucs : kind == "brazilian" ? LabTestKind::Brazilian : LabTestKind::BallPlane;
+    const bool ball_plane = s.kind == LabTestKind::BallPlane;
+    s.speed_m_per_s = r.number_or("closing_speed_m_per_s", default_closing_speed(s.kind), {0.0, 100.0, true, false});
+    s.stop_fraction = r.number_or("stop_fraction", ball_plane ? 0.3 : 0.8, {0.0, 1.0, true, true});
+    s.max_travel_fraction = r.number_or("max_travel_fraction", 0.1, {0.0, 1.0, true, false});
+    s.platen_friction = r.number_or("platen_friction", 0.0, Range::non_negative());
+    s.sample_every_steps = static_cast<std::uint64_t>(r.integer_or("sample_every_steps", 20, 1, 1'000'000));
+    if (ball_plane) {
+        s.split_travel_fraction = r.number_or("split_travel_fraction", 0.1, Range::non_negative());
+        s.force_levels_n = r.numbers_or("force_levels_n", {2015.7, 4089.2, 6186.2}, Range::positive());
+        s.peak_fractions = r.numbers_or("peak_fractions", {0.288, 0.585, 0.885}, {0.0, 1.0, true, false});
+    } else {
+        for (const char* key : {"split_travel_fraction", "force_levels_n", "peak_fractions"})
+            if (r.has(key)) r.fail(key, r.node(key), "applies to the ball_plane test only");
+    }
+    std::string specimen = r.string_or("specimen_file", "");
+    r.finish();
+
+    SimulationSettings& st = c.settings;
+    st.damping = 0.7;
+    if (const toml::table* sim = top.table("simulation")) {
+        TableReader q(*sim, path, "simulation");
+        st.damping = q.number_or("damping", 0.7, Range::half_open(0.0, 1.0));
+        st.time_step_factor = q.number_or("time_step_factor", 0.8, {0.0, 1.0, true, false});
+        st.fixed_time_step_s = q.number_or("time_step_s", 0.0, Range::positive());
+        q.finish();
+    }
+    if (const toml::table* out = top.table("output")) {
+        TableReader q(*out, path, "output");
+        c.vtk = q.boolean_or("vtk", true);
+        q.finish();
+    }
+    const bool has_genesis = top.has("genesis");
+    std::string import;
+    if (!specimen.empty()) {
+        if (has_genesis || top.has("flat_joint"))
+            top.fail(has_genesis ? "genesis" : "flat_joint", top.node(has_genesis ? "genesis" : "flat_joint"),
+                     "cannot be given with test.specimen_file: the specimen file holds its material");
+        std::filesystem::path p(specimen);
+        if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
+        c.specimen_file = p.string();
+    } else {
+        if (!has_genesis) top.fail("genesis", nullptr, "is required unless test.specimen_file names a specimen (.clb)");
+        c.genesis = read_genesis_tables(top, path, import);
+    }
+    top.finish();
+    if (c.genesis) {
+        const VesselSpec::Shape need = s.kind == LabTestKind::BallPlane ? VesselSpec::Shape::Sphere : VesselSpec::Shape::Cylinder;
+        if (c.genesis->vessel.shape != need)
+            throw InputError(path, static_cast<int>(root.at_path("genesis.vessel").node()->source().begin.line), "genesis.vessel",
+                             std::string("must be \"") + (need == VesselSpec::Shape::Sphere ? "sphere" : "cylinder") +
+                                 "\" for the " + lab_test_name(s.kind) + " test");
+        if (!import.empty()) c.genesis->imported = read_ball_list(import);  // only once every key is valid
+    }
+    return c;
+}
+
+LabCase load_lab_case(const std::string& path) { return parse_lab_case(read_file(path), path); }
+
+}  // namespace crushlab

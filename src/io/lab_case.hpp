@@ -1,0 +1,31 @@
+#pragma once
+/// \file Lab-test case files: [test] (which test, its speed and stop rule), the specimen as a file or an
+/// inline [genesis] + [flat_joint] block, [simulation] and [output]. Every key is validated before any
+/// referenced file is opened; errors name file, line and key (InputError).
+#include <optional>
+#include <string>
+
+#include "engine/simulation.hpp"
+#include "genesis/genesis.hpp"
+#include "lab/lab_test.hpp"
+
+namespace crushlab {
+
+struct LabCase {
+    std::string path;                  ///< the case file
+    std::string title;
+    LabTestSpec test;
+    SimulationSettings settings;       ///< damping, time step; the linear model follows the material
+    std::string specimen_file;         ///< a .clb to load (resolved against the case's folder), or empty
+    std::optional<GenesisSpec> genesis;  ///< else: the specimen is built (once, then cached) from this
+    bool vtk = true;                   ///< ball snapshots at the stages and at the end
+};
+
+/// True when the TOML text is a lab-test case (it has a [test] table).
+bool is_lab_case_text(const std::string& text);
+
+/// Reads and validates a lab-test case; then reads a genesis import file if the case names one.
+LabCase parse_lab_case(const std::string& text, const std::string& path);
+LabCase load_lab_case(const std::string& path);
+
+}  // namespace crushlab

@@ -1,0 +1,91 @@
+#include "io/specimen_cache.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/run_directory.hpp"
+#include "io/specimen_file.hpp"
+
+namespace crushlab {
+namespace {
+
+void put(std::string& out, const char* name, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s=%.17g\n", name, v);
+    out += buf;
+}
+
+}  // namespace
+
+std::string genesis_inputs_text(const GenesisSpec& s) {
+    std::string t = "crushlab-genesis-inputs 1\n";  // bump when genesis itself changes what it builds
+    put(t, "vessel.shape", static_cast<double>(static_cast<int>(s.vessel.shape)));
+    for (int k = 0; k < 3; ++k) put(t, "vessel.box", s.vessel.box_size_m[k]);
+    put(t, "vessel.diameter", s.vessel.diameter_m);
+    put(t, "vessel.height", s.vessel.height_m);
+    put(t, "d_min", s.ball_diameter_min_m);
+    put(t, "d_max", s.ball_diameter_max_m);
+    put(t, "bulk_density", s.bulk_density_kg_per_m3);
+    put(t, "cloud_porosity", s.cloud_porosity);
+    put(t, "material_pressure", s.material_pressure_pa);
+    put(t, "pressure_tolerance", s.pressure_tolerance);
+    put(t, "equilibrium_ratio", s.equilibrium_ratio);
+    put(t, "seed", static_cast<double>(s.seed));
+    const FlatJointParams& p = s.flat_joint;
+    for (const auto& [name, v] : {std::pair<const char*, double>{"E*", p.effective_modulus_pa},
+                                  {"kappa*", p.stiffness_ratio}, {"mu", p.friction},
+                                  {"sigma_c", p.bond_tensile_strength_pa}, {"c", p.bond_cohesion_pa},
+                                  {"phi", p.bond_friction_angle_deg}, {"sigma_c_std", p.bond_tensile_strength_std_pa},
+                                  {"c_std", p.bond_cohesion_std_pa}, {"lambda", p.radius_multiplier},
+                                  {"rings", static_cast<double>(p.rings)}, {"sectors", static_cast<double>(p.sectors)},
+                                  {"g_i", p.installation_gap_m}, {"phi_B", p.bonded_fraction}, {"phi_G", p.gapped_fraction},
+                                  {"gap_mean", p.gap_mean_m}, {"gap_std", p.gap_std_m}, {"deletion_gap", p.deletion_gap_m},
+                                  {"fj_seed", static_cast<double>(p.seed)}})
+        put(t, name, v);
+    put(t, "imported", static_cast<double>(s.imported.size()));
+    for (const auto& b : s.imported)
+        for (double v : b) put(t, "b", v);
+    return t;
+}
+
+std::string genesis_key(const GenesisSpec& spec) {
+    const std::string text = genesis_inputs_text(spec);
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text.data(), text.size())));
+    return buf;
+}
+
+std::string cache_directory(const std::string& override_dir) {
+    if (!override_dir.empty()) return override_dir;
+    if (const char* c = std::getenv("CRUSHLAB_CACHE"); c && *c) return c;
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (std::filesystem::path(x) / "crushlab").string();
+    if (const char* h = std::getenv("HOME"); h && *h) return (std::filesystem::path(h) / ".cache" / "crushlab").string();
+    return ".crushlab-cache";
+}
+
+std::string cached_specimen_path(const GenesisSpec& spec, const std::string& override_dir) {
+    return (std::filesystem::path(cache_directory(override_dir)) / "specimens" / (genesis_key(spec) + ".clb")).string();
+}
+
+Specimen obtain_specimen(const GenesisSpec& spec, const std::string& override_dir, const GenesisProgress& progress,
+                         bool& from_cache) {
+    const std::string path = cached_specimen_path(spec, override_dir);
+    from_cache = false;
+    if (std::filesystem::exists(path)) {
+        try {
+            Specimen s = read_specimen(path);
+            from_cache = true;
+            return s;
+        } catch (const InputError& e) {
+            if (progress) progress("cache", std::string("damaged entry rebuilt: ") + e.what());
+        }
+    }
+    Specimen s = run_genesis(spec, progress);
+    make_run_directory(std::filesystem::path(path).parent_path().string());
+    write_specimen(path, s);
+    return s;
+}
+
+}  // namespace crushlab

@@ -1,0 +1,127 @@
+#pragma once
+/// \file The laboratory tests (docs/lab-tests.md): UCS, Brazilian and ball–plane harnesses that compose a
+/// Simulation, own its platens, measure the specimen and apply the stop rule. They know nothing of
+/// files: the runner reads the samples, crack records and snapshot requests and writes them.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "genesis/genesis.hpp"
+#include "lab/curves.hpp"
+
+namespace crushlab {
+
+enum class LabTestKind { Ucs, Brazilian, BallPlane };
+/// "ucs", "brazilian", "ball_plane" (the summary's `test`).
+const char* lab_test_name(LabTestKind kind);
+
+/// Default closing speeds [m/s], the fastest that passed both quasi-static checks (docs/validation.md).
+double default_closing_speed(LabTestKind kind);
+
+/// What the test does. Zeros mean the test's default.
+struct LabTestSpec {
+    LabTestKind kind = LabTestKind::BallPlane;
+    double speed_m_per_s = 0.0;             ///< closing speed of the platens (UCS, Brazilian: half each side)
+    double stop_fraction = 0.0;             ///< post-peak fraction (0.8 UCS and Brazilian, 0.3 ball–plane)
+    double split_travel_fraction = 0.1;     ///< ball–plane: plate travel after the drop, × displacement at peak
+    double max_travel_fraction = 0.1;       ///< stop when the closing displacement reaches this × the loaded size
+    double platen_friction = 0.0;           ///< ball–platen friction coefficient
+    std::vector<double> force_levels_n;     ///< ball–plane: snapshot when the force first reaches each level
+    std::vector<double> peak_fractions;     ///< ball–plane: stages reported at these fractions of the peak
+    std::uint64_t sample_every_steps = 20;  ///< curve sampling interval [steps]
+};
+
+/// One crack as the test records it (for onset forces, bands and stages).
+struct LabCrack {
+    std::uint64_t step = 0;
+    double force_n = 0;      ///< the test's load force when it broke
+    double displacement_m = 0;
+    Vec3 position_m;
+    bool shear = false;
+};
+
+/// A load stage of the ball–plane test (an absolute force level or a fraction of the peak).
+struct LabStage {
+    std::string label;          ///< "force_2015.7_n" or "peak_0.288"
+    double level_n = 0;         ///< the force level [N]
+    bool reached = false;       ///< the force reached the level before the peak
+    std::uint64_t step = 0;
+    double displacement_m = 0;
+    std::size_t cracks_tension = 0, cracks_shear = 0;
+};
+
+class LabTest {
+public:
+    /// shape: the specimen's vessel (its size gives areas and lengths).
+    LabTest(const LabTestSpec& spec, const VesselSpec& shape);
+
+    /// Places the platens touching the specimen's extreme balls and records the reference state.
+    void setup(Simulation& sim);
+    /// One engine step, then the measurements, the crack records and the stop rule.
+    void step(Simulation& sim);
+    bool done() const { return done_; }
+    /// Why it stopped: "post_peak", "split_travel" (ball–plane), "max_travel".
+    const std::string& stop_reason() const { return stop_reason_; }
+
+    /// The columns of a curve sample, and whether the last step took one (then `sample()` is it).
+    const std::vector<std::string>& columns() const { return columns_; }
+    bool sampled() const { return sampled_; }
+    const std::vector<double>& sample() const { return rows_.back(); }
+    /// The load when a crack forms now (force on the load platen, closing displacement).
+    std::pair<double, double> current_load(const Simulation& sim) const;
+
+    /// A snapshot the runner should write after this step (label), if any.
+    std::optional<std::string> snapshot_request() const { return snapshot_; }
+
+    /// A one-line state for progress output.
+    std::string describe() const;
+
+    /// The results: (summary key, value) in a fixed order; valid at any time, final after done().
+    std::vector<std::pair<std::string, double>> results() const;
+    /// Ball–plane stages (absolute levels, then peak fractions).
+    std::vector<LabStage> stages() const;
+    const std::vector<LabCrack>& cracks() const { return cracks_; }
+    double closing_speed_m_per_s() const { return speed_; }
+    LabTestKind kind() const { return spec_.kind; }
+
+private:
+    struct Region {
+        Vec3 centre;
+        double radius = 0;
+        std::vector<std::uint32_t> balls;
+    };
+    void take_sample(Simulation& sim);
+    double radial_strain_spheres(const Simulation& sim) const;
+    double radial_strain_surface(const Simulation& sim) const;
+    double load_force(const Simulation& sim) const;
+    std::size_t column(const char* name) const;
+    std::vector<double> curve(const char* name) const;
+
+    LabTestSpec spec_;
+    VesselSpec shape_;
+    PostPeakRule rule_;
+    double speed_ = 0;
+    Vec3 axis_;                      ///< loading direction (the top platen moves along −axis)
+    std::size_t top_ = 0, bottom_ = 0;  ///< wall indices
+    double initial_length_m_ = 0;    ///< platen separation at the start
+    double area_m2_ = 0;             ///< UCS cross-section
+    std::vector<Vec3> initial_positions_;
+    std::vector<Region> spheres_;
+    std::vector<std::uint32_t> surface_;
+    std::vector<std::string> columns_;
+    std::vector<std::vector<double>> rows_;
+    std::vector<LabCrack> cracks_;
+    std::size_t tension_ = 0, shear_ = 0;
+    double peak_ = 0;
+    bool sampled_ = false, done_ = false;
+    std::optional<std::string> snapshot_;
+    std::vector<bool> level_taken_;
+    double drop_travel_m_ = -1;      ///< ball–plane: travel when the post-peak rule fired
+    double peak_travel_m_ = 0;
+    std::string stop_reason_;
+};
+
+}  // namespace crushlab

@@ -1,0 +1,104 @@
+// The lab-test harnesses on small bonded specimens: a UCS cylinder reaches a peak and stops by the
+// post-peak rule; a Brazilian disk has most of its cracks at the peak in the band along the loaded diameter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/parallel.hpp"
+#include "lab/lab_test.hpp"
+
+namespace crushlab {
+namespace {
+
+/// The paper's gypsum (Table 3) on a small cylinder of diameter d and height h.
+Specimen small_cylinder(double d, double h) {
+    GenesisSpec g;
+    g.vessel.shape = VesselSpec::Shape::Cylinder;
+    g.vessel.diameter_m = d;
+    g.vessel.height_m = h;
+    g.ball_diameter_min_m = 1.0e-3;
+    g.ball_diameter_max_m = 1.6e-3;
+    g.bulk_density_kg_per_m3 = 2650;
+    FlatJointParams& p = g.flat_joint;
+    p.effective_modulus_pa = 8e9;
+    p.stiffness_ratio = 3.0;
+    p.friction = 0.577;
+    p.bond_tensile_strength_pa = 4e6;
+    p.bond_cohesion_pa = 23e6;
+    p.bond_friction_angle_deg = 30;
+    p.installation_gap_m = 2e-4;
+    p.deletion_gap_m = 2e-4;
+    return run_genesis(g);
+}
+
+void run_to_end(Simulation& sim, LabTest& test) {
+    test.setup(sim);
+    for (int guard = 0; !test.done() && guard < 2'000'000; ++guard) test.step(sim);
+}
+
+Simulation loaded(const Specimen& s) {
+    SimulationSettings st;
+    st.damping = 0.7;
+    st.linear = {s.material.effective_modulus_pa, s.material.stiffness_ratio, s.material.friction};
+    Simulation sim(st);
+    for (const BallSpec& b : s.balls) sim.balls().add(b);
+    sim.adopt_flat_joints(s.joints, s.material);
+    return sim;
+}
+
+TEST(LabTest, SmallUcsCylinderPeaksAndStopsPastThePeak) {
+    set_thread_count(2);
+    const Specimen s = small_cylinder(0.008, 0.016);
+    Simulation sim = loaded(s);
+    EXPECT_EQ(sim.joint_counts().installed, s.joints.size());
+    LabTestSpec spec;
+    spec.kind = LabTestKind::Ucs;
+    LabTest test(spec, s.vessel);
+    run_to_end(sim, test);
+    ASSERT_TRUE(test.done());
+    EXPECT_EQ(test.stop_reason(), "post_peak");
+    double ucs = 0, e = 0, strain_at_peak = 0;
+    for (const auto& [k, v] : test.results()) {
+        if (k == "ucs_pa") ucs = v;
+        if (k == "young_modulus_pa") e = v;
+        if (k == "axial_strain_at_peak") strain_at_peak = v;
+    }
+    // The last sample is below 0.8 of the peak, which came before it.
+    const std::vector<double>& last = test.sample();
+    EXPECT_LT(last[5], 0.8 * ucs);
+    EXPECT_GT(last[3], strain_at_peak);
+    // Loose physical bands around the paper's material (40.97 MPa, 7.58 GPa) for a 5-ball-wide specimen.
+    EXPECT_GT(ucs, 10e6);
+    EXPECT_LT(ucs, 100e6);
+    EXPECT_GT(e, 2e9);
+    EXPECT_LT(e, 15e9);
+    EXPECT_GT(sim.joint_counts().cracks_tension + sim.joint_counts().cracks_shear, 0u);
+    // The platens closed at the default speed, each at half of it: separation change = speed × time.
+    EXPECT_NEAR(last[2], default_closing_speed(LabTestKind::Ucs) * sim.time_s(), 1e-12);
+}
+
+TEST(LabTest, SmallBrazilianDiskCracksAlongTheLoadedDiameter) {
+    set_thread_count(2);
+    const Specimen s = small_cylinder(0.012, 0.007);
+    Simulation sim = loaded(s);
+    LabTestSpec spec;
+    spec.kind = LabTestKind::Brazilian;
+    spec.speed_m_per_s = 0.1;  // faster than the default: the band forms at this speed too (docs/validation.md)
+    LabTest test(spec, s.vessel);
+    run_to_end(sim, test);
+    EXPECT_EQ(test.stop_reason(), "post_peak");
+    double share = -1, at_peak = 0, sigma_t = 0, peak = 0;
+    for (const auto& [k, v] : test.results()) {
+        if (k == "central_band_share_at_peak") share = v;
+        if (k == "cracks_at_peak") at_peak = v;
+        if (k == "tensile_strength_pa") sigma_t = v;
+        if (k == "peak_force_n") peak = v;
+    }
+    EXPECT_GT(at_peak, 10);
+    EXPECT_GT(share, 0.5);
+    EXPECT_NEAR(sigma_t, 2 * peak / (std::numbers::pi * 0.012 * 0.007), 1e-6 * sigma_t);
+}
+
+}  // namespace
+}  // namespace crushlab

@@ -1,0 +1,77 @@
+// `crushlab paper --quick`: the three tests on small specimens and a report with every field filled
+// (slow tier: about two and a half minutes on two cores).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// The cells of the markdown table row that starts with "| name |".
+std::vector<std::string> row_cells(const std::string& report, const std::string& name) {
+    const auto at = report.find("| " + name + " |");
+    if (at == std::string::npos) return {};
+    const std::string line = report.substr(at, report.find('\n', at) - at);
+    std::vector<std::string> cells;
+    std::stringstream s(line.substr(1));
+    for (std::string cell; std::getline(s, cell, '|');) cells.push_back(cell.substr(1, cell.size() - 2));
+    return cells;
+}
+
+TEST(Paper, QuickRunWritesAReportWithEveryFieldFilled) {
+    const fs::path dir = fs::temp_directory_path() / "crushlab_paper_quick";
+    fs::remove_all(dir);
+    const std::string cmd = std::string(CRUSHLAB_EXE) + " paper --quick --quiet --out " + (dir / "out").string() +
+                            " --cache " + (dir / "cache").string() + " 2>" + (dir.string() + ".err");
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << slurp(dir.string() + ".err");
+    const std::map<std::string, std::vector<std::string>> keys = {
+        {"ucs", {"ucs_pa", "young_modulus_pa", "young_modulus_tangent_pa", "poisson_ratio", "axial_strain_at_peak"}},
+        {"brazilian", {"tensile_strength_pa", "peak_force_n"}},
+        {"ball_plane", {"peak_force_n", "stiffness_n_per_m", "initial_stiffness_n_per_m", "displacement_at_peak_m",
+                        "first_crack_force_n", "crack_onset_1pct_force_n", "crack_onset_10pct_force_n"}}};
+    for (const auto& [test, names] : keys) {
+        const nlohmann::json s = nlohmann::json::parse(slurp(dir / "out" / test / "summary.json"));
+        EXPECT_EQ(s["test"], test);
+        EXPECT_EQ(s["status"], "complete");
+        for (const char* k : {"balls", "joints", "steps", "time_step_s", "wall_seconds", "ball_steps_per_second", "threads"})
+            EXPECT_GT(s[k].get<double>(), 0.0) << test << "." << k;
+        EXPECT_GT(s["cracks"]["tension"].get<double>() + s["cracks"]["shear"].get<double>(), 0.0) << test;
+        for (const std::string& k : names) EXPECT_GT(s[k].get<double>(), 0.0) << test << "." << k;
+        EXPECT_FALSE(s["crushlab_version"].get<std::string>().empty());
+    }
+    const std::string report = slurp(dir / "out" / "report.md");
+    EXPECT_NE(report.find("QUICK RUN"), std::string::npos);
+    for (const char* bad : {"nan", "inf"}) EXPECT_EQ(report.find(bad), std::string::npos) << bad;
+    for (const char* name : {"UCS", "Young's modulus E", "Poisson's ratio ν", "tensile strength σ_t"}) {
+        const auto cells = row_cells(report.substr(report.find("## Table 1")), name);
+        ASSERT_EQ(cells.size(), 4u) << name;
+        EXPECT_FALSE(cells[2].empty() || cells[3].empty()) << name;
+    }
+    for (const char* name : {"peak force", "main-stage stiffness (30–80 % of peak)", "displacement at peak",
+                             "force at 10 % of the cracks at peak"}) {
+        const auto cells = row_cells(report, name);
+        ASSERT_EQ(cells.size(), 5u) << name;
+        EXPECT_NE(cells[3], "—") << name;
+    }
+    fs::remove_all(dir);
+}
+
+}  // namespace
