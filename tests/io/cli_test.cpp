@@ -9,6 +9,8 @@
 
 #include <sys/wait.h>
 
+#include "support/paper_material.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -121,22 +123,14 @@ TEST_F(Cli, MissingCaseFileAndBadOptionsExitTwo) {
     EXPECT_EQ(threads.status, 2);
 }
 
-const char* kGenesis = R"([genesis]
+const std::string kGenesis = std::string(R"([genesis]
 vessel = "sphere"
 diameter_m = 0.008
 ball_diameter_min_m = 1.0e-3
 ball_diameter_max_m = 1.6e-3
 bulk_density_kg_per_m3 = 2650.0
 seed = 3
-[flat_joint]
-effective_modulus_pa = 8.0e9
-stiffness_ratio = 3.0
-friction = 0.577
-bond_tensile_strength_pa = 4.0e6
-bond_cohesion_pa = 23.0e6
-bond_friction_angle_deg = 30.0
-installation_gap_m = 2.0e-4
-)";
+)") + crushlab::test::kPaperFlatJointToml;
 
 TEST_F(Cli, GenesisWritesASpecimenThatInfoReads) {
     const fs::path c = write("g.toml", kGenesis);
@@ -170,7 +164,7 @@ TEST_F(Cli, GenesisWithABadKeyExitsTwoAndWritesNothing) {
 
 TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     // An 8 mm sphere crushed at 0.2 m/s: genesis on the first run, the cache on the second.
-    const fs::path c = write("bp.toml", std::string("[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n") + kGenesis);
+    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n" + kGenesis);
     const std::string cache = " --cache " + (dir_ / "cache").string();
     const fs::path out = dir_ / "bp";
     const Result first = crushlab("run " + c.string() + " --out " + out.string() + " --threads 1" + cache, dir_);

@@ -8,11 +8,12 @@
 #include "io/lab_case.hpp"
 #include "io/run_directory.hpp"
 #include "io/specimen_cache.hpp"
+#include "support/paper_material.hpp"
 
 namespace crushlab {
 namespace {
 
-const std::string kGenesis = R"(
+const std::string kGenesis = std::string(R"(
 [genesis]
 vessel = "sphere"
 diameter_m = 0.02
@@ -21,15 +22,7 @@ ball_diameter_max_m = 1.6e-3
 bulk_density_kg_per_m3 = 2650.0
 seed = 3
 
-[flat_joint]
-effective_modulus_pa = 8.0e9
-stiffness_ratio = 3.0
-friction = 0.577
-bond_tensile_strength_pa = 4.0e6
-bond_cohesion_pa = 23.0e6
-bond_friction_angle_deg = 30.0
-installation_gap_m = 2.0e-4
-)";
+)") + test::kPaperFlatJointToml;
 
 /// The InputError message of parsing text, or "" when it parses.
 std::string error_of(const std::string& text) {

@@ -7,6 +7,7 @@
 
 #include "core/parallel.hpp"
 #include "lab/lab_test.hpp"
+#include "support/paper_material.hpp"
 
 namespace crushlab {
 namespace {
@@ -20,15 +21,7 @@ Specimen small_cylinder(double d, double h) {
     g.ball_diameter_min_m = 1.0e-3;
     g.ball_diameter_max_m = 1.6e-3;
     g.bulk_density_kg_per_m3 = 2650;
-    FlatJointParams& p = g.flat_joint;
-    p.effective_modulus_pa = 8e9;
-    p.stiffness_ratio = 3.0;
-    p.friction = 0.577;
-    p.bond_tensile_strength_pa = 4e6;
-    p.bond_cohesion_pa = 23e6;
-    p.bond_friction_angle_deg = 30;
-    p.installation_gap_m = 2e-4;
-    p.deletion_gap_m = 2e-4;
+    g.flat_joint = test::paper_flat_joint();
     return run_genesis(g);
 }
 
