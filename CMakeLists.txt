@@ -74,6 +74,7 @@ add_library(crushlab_lib
   src/io/run_directory.cpp
   src/io/lab_case.cpp
   src/io/specimen_cache.cpp
+  src/analysis/fragments.cpp
   src/lab/curves.cpp
   src/lab/lab_test.cpp
   src/app/run_case.cpp

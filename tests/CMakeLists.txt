@@ -18,6 +18,7 @@ add_executable(crushlab_tests
   io/case_file_test.cpp
   io/cli_test.cpp
   io/lab_case_test.cpp
+  analysis/fragments_test.cpp
   lab/curves_test.cpp
   lab/lab_test_test.cpp
 )

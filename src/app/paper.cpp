@@ -129,6 +129,14 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
     r += "\nCracks at the end: " + fmt("%.0f", tension) + " tension, " + fmt("%.0f", shear) + " shear (" +
          fmt("%.1f %%", tension + shear > 0 ? 100.0 * tension / (tension + shear) : 0.0) +
          " in tension; the paper: most broken bonds failed in tension).\n";
+    if (bp.contains("fragments")) {
+        const nlohmann::json& f = bp["fragments"];
+        r += "\nFragments at the end: " + std::to_string(f["count"].get<std::size_t>()) + " with at least " +
+             fmt("%.0f %%", 100.0 * f["threshold_mass_fraction"].get<double>()) + " of the mass (largest " +
+             fmt("%.1f %%", 100.0 * f["largest_mass_fraction"].get<double>()) + ", second " +
+             fmt("%.1f %%", 100.0 * f["second_mass_fraction"].get<double>()) +
+             "; the paper: the sphere splits into two main pieces).\n";
+    }
     if (bp.contains("stages")) {
         r += "\n### Load stages\n\n| stage | force | reached | displacement | tension cracks | shear cracks |\n|---|---|---|---|---|---|\n";
         for (const nlohmann::json& st : bp["stages"])

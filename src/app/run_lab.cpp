@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/fragments.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -77,10 +78,10 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     CrackLogWriter cracks((dir / "cracks.csv").string());
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     nlohmann::json snapshots = nlohmann::json::array();
-    auto snapshot = [&](const std::string& label) {
+    auto snapshot = [&](const std::string& label, const std::vector<std::int32_t>* fragment = nullptr) {
         if (!c.vtk) return;
         const std::string name = "balls_" + label + ".vtu";
-        write_balls_vtu((dir / "vtk" / name).string(), sim.balls());
+        write_balls_vtu((dir / "vtk" / name).string(), sim.balls(), fragment);
         pvd.add(sim.time_s(), name);
         snapshots.push_back({{"label", label}, {"file", "vtk/" + name}, {"step", sim.step_count()}});
     };
@@ -100,11 +101,25 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             cracks.write(sim.step_cracks(), CrackLoad{force, travel});
         }
         if (test.sampled()) history.row(test.sample());
-        if (const auto label = test.snapshot_request()) snapshot(*label);
+        if (const auto label = test.snapshot_request(); label && *label != "final") snapshot(*label);
         progress.update(-1.0, sim.step_count(), false, test.describe());
     }
     history.flush();
     cracks.flush();
+    // Fragments of the final state; the final snapshot carries each ball's fragment.
+    const FragmentAnalysis fragments = find_fragments(sim.balls(), sim.joints());
+    snapshot("final", &fragments.ball_fragment);
+    {
+        std::string csv = "fragment,balls,mass_kg,centre_x_m,centre_y_m,centre_z_m,extent_x_m,extent_y_m,extent_z_m\n";
+        char line[320];
+        for (std::size_t k = 0; k < fragments.fragments.size(); ++k) {
+            const Fragment& f = fragments.fragments[k];
+            std::snprintf(line, sizeof line, "%zu,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, f.balls, f.mass_kg,
+                          f.centre_m.x, f.centre_m.y, f.centre_m.z, f.extent_m.x, f.extent_m.y, f.extent_m.z);
+            csv += line;
+        }
+        write_file_atomic((dir / "fragments.csv").string(), csv);
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     nlohmann::json j;
@@ -125,6 +140,12 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["threads"] = thread_count();
     j["cracks"] = {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}};
     for (const auto& [key, value] : test.results()) j[key] = value;
+    constexpr double kFragmentThreshold = 0.01;  // a fragment counts with at least 1 % of the specimen's mass
+    j["fragments"] = {{"count", fragments.count_above(kFragmentThreshold)},
+                      {"threshold_mass_fraction", kFragmentThreshold},
+                      {"components", fragments.fragments.size()},
+                      {"largest_mass_fraction", fragments.mass_fraction(0)},
+                      {"second_mass_fraction", fragments.mass_fraction(1)}};
     nlohmann::json stages = nlohmann::json::array();
     for (const LabStage& s : test.stages())
         stages.push_back({{"label", s.label}, {"force_n", s.level_n}, {"reached", s.reached}, {"step", s.step},
@@ -138,7 +159,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                      {"diameter_m", specimen.vessel.diameter_m},
                      {"height_m", specimen.vessel.height_m}};
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
-                    {"crack_rows", cracks.rows()}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
+                    {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
     if (o.progress)

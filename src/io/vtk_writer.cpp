@@ -40,7 +40,7 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
 
 }  // namespace
 
-void write_balls_vtu(const std::string& path, const BallStore& balls) {
+void write_balls_vtu(const std::string& path, const BallStore& balls, const std::vector<std::int32_t>* fragment) {
     const std::size_t n = balls.size();
     Appended app;
     std::ostringstream xml;
@@ -69,6 +69,7 @@ void write_balls_vtu(const std::string& path, const BallStore& balls) {
     array("Float64", "spin_rad_per_s", 3, app.add(flatten(balls.spin)));
     array("Float64", "displacement_m", 3, app.add(flatten(displacement)));
     array("Float64", "force_n", 3, app.add(flatten(balls.force)));
+    if (fragment) array("Int32", "fragment_id", 1, app.add(*fragment));
     xml << "      </PointData>\n      <Points>\n";
     array("Float64", "Points", 3, app.add(flatten(balls.position)));
     xml << "      </Points>\n      <Cells>\n";

@@ -1,5 +1,6 @@
 #pragma once
 /// \file VTK XML output for ParaView: balls as .vtu (binary appended data) and .pvd time series.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -8,8 +9,9 @@ namespace crushlab {
 class BallStore;
 
 /// Writes the balls as an unstructured grid of vertices with point data id, radius_m, velocity_m_per_s,
-/// spin_rad_per_s, displacement_m and force_n (rename-atomic).
-void write_balls_vtu(const std::string& path, const BallStore& balls);
+/// spin_rad_per_s, displacement_m and force_n (rename-atomic); with fragment, also fragment_id per ball.
+void write_balls_vtu(const std::string& path, const BallStore& balls,
+                     const std::vector<std::int32_t>* fragment = nullptr);
 
 /// A .pvd collection that links snapshot files with their times; rewritten atomically on each add.
 class PvdSeries {
