@@ -13,7 +13,8 @@ namespace {
 // Sample columns, in order; the radial strains are measured by the UCS only (zero otherwise).
 const std::vector<std::string> kColumns = {
     "step", "time_s", "displacement_m", "axial_strain", "force_n", "stress_pa", "force_top_n", "force_bottom_n",
-    "radial_strain", "radial_strain_surface", "cracks_tension", "cracks_shear", "kinetic_energy_j"};
+    "radial_strain", "radial_strain_surface", "axial_strain_spheres", "cracks_tension", "cracks_shear",
+    "kinetic_energy_j"};
 
 /// Solves A·x = b for a symmetric 3×3 A (Cramer); false if A is singular.
 bool solve3(const double a[3][3], const double b[3], double x[3]) {
@@ -125,10 +126,11 @@ std::pair<double, double> LabTest::current_load(const Simulation& sim) const {
     return {load_force(sim), travel};
 }
 
-double LabTest::radial_strain_spheres(const Simulation& sim) const {
+LabTest::SphereStrain LabTest::sphere_strain(const Simulation& sim) const {
     // Per sphere, the least-squares displacement gradient G of u = x − x0 against x0 (small strain, the
-    // same as integrating the strain rate); ε_r = (G_xx + G_yy)/2, averaged over the spheres.
-    double sum = 0;
+    // same as integrating the strain rate); ε_r = (G_xx + G_yy)/2 and ε_a = −G_zz (compression
+    // positive), averaged over the spheres.
+    SphereStrain out;
     int used = 0;
     for (const Region& g : spheres_) {
         if (g.balls.size() < 4) continue;
@@ -151,12 +153,17 @@ double LabTest::radial_strain_spheres(const Simulation& sim) const {
                 }
         }
         // Row r of G solves G_r · XX = UX_r (XX symmetric).
-        double gxx[3], gyy[3];
-        if (!solve3(xx, ux[0], gxx) || !solve3(xx, ux[1], gyy)) continue;
-        sum += 0.5 * (gxx[0] + gyy[1]);
+        double gx[3], gy[3], gz[3];
+        if (!solve3(xx, ux[0], gx) || !solve3(xx, ux[1], gy) || !solve3(xx, ux[2], gz)) continue;
+        out.radial += 0.5 * (gx[0] + gy[1]);
+        out.axial -= gz[2];
         ++used;
     }
-    return used ? sum / used : 0.0;
+    if (used) {
+        out.radial /= used;
+        out.axial /= used;
+    }
+    return out;
 }
 
 double LabTest::radial_strain_surface(const Simulation& sim) const {
@@ -178,9 +185,10 @@ void LabTest::take_sample(Simulation& sim) {
     if (ucs) stress = force / area_m2_;
     else if (spec_.kind == LabTestKind::Brazilian)
         stress = brazilian_tensile_strength(force, shape_.diameter_m, shape_.height_m);
+    const SphereStrain local = ucs ? sphere_strain(sim) : SphereStrain{};
     rows_.push_back({static_cast<double>(sim.step_count()), sim.time_s(), travel, travel / initial_length_m_, force,
-                     stress, top, bottom, ucs ? radial_strain_spheres(sim) : 0.0,
-                     ucs ? radial_strain_surface(sim) : 0.0, static_cast<double>(tension_),
+                     stress, top, bottom, local.radial, ucs ? radial_strain_surface(sim) : 0.0, local.axial,
+                     static_cast<double>(tension_),
                      static_cast<double>(shear_), sim.kinetic_energy_j()});
     if (force > peak_) {
         peak_ = force;
@@ -285,6 +293,10 @@ std::vector<std::pair<std::string, double>> LabTest::results() const {
             out.emplace_back("young_modulus_tangent_pa", a.young_modulus_tangent_pa);
             out.emplace_back("poisson_ratio", a.poisson_ratio);
             out.emplace_back("poisson_ratio_surface", s.poisson_ratio);
+            // The same from the spheres' own axial strain: the material without the platen contacts.
+            const UcsAnalysis l = analyse_ucs(curve("axial_strain_spheres"), curve("stress_pa"), curve("radial_strain"));
+            out.emplace_back("young_modulus_spheres_pa", l.young_modulus_pa);
+            out.emplace_back("poisson_ratio_spheres", l.poisson_ratio);
             out.emplace_back("axial_strain_at_peak", a.axial_strain_at_peak);
             out.emplace_back("peak_force_n", peak);
             break;

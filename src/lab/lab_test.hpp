@@ -94,7 +94,10 @@ private:
         std::vector<std::uint32_t> balls;
     };
     void take_sample(Simulation& sim);
-    double radial_strain_spheres(const Simulation& sim) const;
+    struct SphereStrain {
+        double radial = 0, axial = 0;  ///< ε_r (extension positive), ε_a (compression positive)
+    };
+    SphereStrain sphere_strain(const Simulation& sim) const;
     double radial_strain_surface(const Simulation& sim) const;
     double load_force(const Simulation& sim) const;
     std::size_t column(const char* name) const;
