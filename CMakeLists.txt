@@ -88,6 +88,8 @@ set_target_properties(crushlab_lib PROPERTIES OUTPUT_NAME crushlab)
 target_include_directories(crushlab_lib PUBLIC src)
 
 target_compile_definitions(crushlab_lib PUBLIC CRUSHLAB_VERSION="${PROJECT_VERSION}")
+# Where `crushlab paper` finds tools/plot_lab.py (plots are skipped when it is not there).
+set_source_files_properties(src/app/paper.cpp PROPERTIES COMPILE_DEFINITIONS CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(crushlab_lib PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 add_executable(crushlab src/app/main.cpp)

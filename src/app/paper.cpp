@@ -1,6 +1,7 @@
 #include "app/paper.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,7 +66,7 @@ std::string paper_case_text(const std::string& test, bool quick) {
     return note + text;
 }
 
-std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool quick) {
+std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool quick, bool plots) {
     const nlohmann::json& ucs = s["ucs"];
     const nlohmann::json& bz = s["brazilian"];
     const nlohmann::json& bp = s["ball_plane"];
@@ -151,7 +152,14 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
         r += std::string("| ") + name + " | " + fmt("%.4g m/s", num(s[name], "closing_speed_m_per_s")) + " | " +
              fmt("%.2f %%", 100.0 * num(s[name], "force_imbalance_to_peak")) + " |\n";
     r += "\nThe ball–plane test has a fixed bottom plate, so its imbalance includes the wave transit by design; the "
-         "speed checks are in docs/validation.md.\n\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
+         "speed checks are in docs/validation.md.\n";
+    if (plots) {
+        r += "\n## Plots\n";
+        for (const char* name : kTests)
+            r += std::string("\n### ") + name + "\n\n![" + name + ": load curve](" + name + "/plots/curve.png)\n![" + name +
+                 ": cracks](" + name + "/plots/cracks.png)\n";
+    }
+    r += "\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
          "history.csv, cracks.csv, vtk/); the cases that ran: `cases/`.\n";
     return r;
 }
@@ -179,8 +187,18 @@ void paper_command(const PaperOptions& o) {
         if (o.progress) std::fprintf(stderr, "== crushlab paper: %s%s ==\n", test, o.quick ? " (quick)" : "");
         summaries[test] = run_lab(c, lo);
     }
+    // Plots by tools/plot_lab.py (matplotlib under /usr/bin/python3) when the source tree and it are there.
+    bool plots = false;
+    const fs::path script = fs::path(CRUSHLAB_SOURCE_DIR) / "tools" / "plot_lab.py";
+    if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
+        std::string cmd = "/usr/bin/python3 '" + script.string() + "'";
+        for (const char* test : kTests) cmd += " '" + (dir / test).string() + "'";
+        cmd += o.progress ? "" : " 2>/dev/null";
+        plots = std::system(cmd.c_str()) == 0;
+    }
+    if (!plots && o.progress) std::fprintf(stderr, "crushlab paper: no plots (tools/plot_lab.py or matplotlib missing)\n");
     const nlohmann::json targets = nlohmann::json::parse(embedded_file("data/reference/targets.json"));
-    write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick));
+    write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick, plots));
     if (o.progress) {
         const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::fprintf(stderr, "crushlab paper: wrote %s in %s\n", (dir / "report.md").string().c_str(), format_duration(t).c_str());

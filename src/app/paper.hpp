@@ -21,8 +21,9 @@ struct PaperOptions {
 /// Writes out_dir/cases/*.toml (what ran), out_dir/{ucs,brazilian,ball_plane}/ and out_dir/report.md.
 void paper_command(const PaperOptions& o);
 
-/// The report from the three summaries (keyed by test name) and the reference figures (targets.json).
-std::string paper_report(const nlohmann::json& summaries, const nlohmann::json& targets, bool quick);
+/// The report from the three summaries (keyed by test name) and the reference figures (targets.json);
+/// with plots, it links each run's plots/curve.png and plots/cracks.png.
+std::string paper_report(const nlohmann::json& summaries, const nlohmann::json& targets, bool quick, bool plots = false);
 
 /// The case text of a paper test ("ucs", "brazilian", "ball_plane"), full size or quick.
 std::string paper_case_text(const std::string& test, bool quick);

@@ -178,6 +178,26 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
         EXPECT_NE(summary.find(key), std::string::npos) << key;
     EXPECT_TRUE(fs::exists(out / "vtk" / "balls_final.vtu"));
     EXPECT_NE(slurp(out / "history.csv").find("step,time_s,displacement_m,axial_strain,force_n"), std::string::npos);
+    // The plots from its CSV and JSON: two PNGs of 770 × 495 pixels (7 × 4.5 in at 110 dpi); a folder
+    // without the inputs is refused with exit status 2 and says what is missing.
+    const std::string plot = "/usr/bin/python3 " + std::string(CRUSHLAB_SOURCE_DIR) + "/tools/plot_lab.py ";
+    const std::string plot_err = (dir_ / "plot.txt").string();
+    ASSERT_EQ(std::system((plot + out.string() + " 2>" + plot_err).c_str()), 0) << slurp(plot_err);
+    for (const char* png : {"curve.png", "cracks.png"}) {
+        const std::string bytes = slurp(out / "plots" / png);
+        ASSERT_GT(bytes.size(), 24u) << png;
+        EXPECT_EQ(bytes.substr(1, 3), "PNG");
+        auto be32 = [&](std::size_t at) {
+            return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+                   (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+        };
+        EXPECT_EQ(be32(16), 770u) << png;
+        EXPECT_EQ(be32(20), 495u) << png;
+    }
+    fs::create_directories(dir_ / "empty");
+    const int bad = std::system((plot + (dir_ / "empty").string() + " 2>" + plot_err).c_str());
+    EXPECT_EQ(WIFEXITED(bad) ? WEXITSTATUS(bad) : -1, 2);
+    EXPECT_NE(slurp(plot_err).find("history.csv is missing"), std::string::npos) << slurp(plot_err);
     // The occupied directory is refused (exit 2, untouched), kept with --resume, replaced with --force.
     const Result again = crushlab("run " + c.string() + " --out " + out.string() + cache, dir_);
     EXPECT_EQ(again.status, 2);

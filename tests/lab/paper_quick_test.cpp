@@ -56,9 +56,12 @@ TEST(Paper, QuickRunWritesAReportWithEveryFieldFilled) {
         EXPECT_GT(s["cracks"]["tension"].get<double>() + s["cracks"]["shear"].get<double>(), 0.0) << test;
         for (const std::string& k : names) EXPECT_GT(s[k].get<double>(), 0.0) << test << "." << k;
         EXPECT_FALSE(s["crushlab_version"].get<std::string>().empty());
+        EXPECT_GT(fs::file_size(dir / "out" / test / "plots" / "curve.png"), 1000u) << test;
     }
     const std::string report = slurp(dir / "out" / "report.md");
     EXPECT_NE(report.find("QUICK RUN"), std::string::npos);
+    EXPECT_NE(report.find("](ball_plane/plots/curve.png)"), std::string::npos);
+    EXPECT_NE(report.find("Fragments at the end: "), std::string::npos);
     for (const char* bad : {"nan", "inf"}) EXPECT_EQ(report.find(bad), std::string::npos) << bad;
     for (const char* name : {"UCS", "Young's modulus E", "Poisson's ratio ν", "tensile strength σ_t"}) {
         const auto cells = row_cells(report.substr(report.find("## Table 1")), name);
