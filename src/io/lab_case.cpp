@@ -33,11 +33,12 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     s.platen_friction = r.number_or("platen_friction", 0.0, Range::non_negative());
     s.sample_every_steps = static_cast<std::uint64_t>(r.integer_or("sample_every_steps", 20, 1, 1'000'000));
     if (ball_plane) {
-        s.split_travel_fraction = r.number_or("split_travel_fraction", 0.1, Range::non_negative());
+        s.split_mass_fraction = r.number_or("split_mass_fraction", 0.1, {0.0, 0.5, true, false});
+        s.split_travel_fraction = r.number_or("split_travel_fraction", 2.0, Range::non_negative());
         s.force_levels_n = r.numbers_or("force_levels_n", {2015.7, 4089.2, 6186.2}, Range::positive());
         s.peak_fractions = r.numbers_or("peak_fractions", {0.288, 0.585, 0.885}, {0.0, 1.0, true, false});
     } else {
-        for (const char* key : {"split_travel_fraction", "force_levels_n", "peak_fractions"})
+        for (const char* key : {"split_mass_fraction", "split_travel_fraction", "force_levels_n", "peak_fractions"})
             if (r.has(key)) r.fail(key, r.node(key), "applies to the ball_plane test only");
     }
     std::string specimen = r.string_or("specimen_file", "");

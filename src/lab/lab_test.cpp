@@ -219,9 +219,17 @@ void LabTest::step(Simulation& sim) {
         if (spec_.kind != LabTestKind::BallPlane) {
             done_ = true;
             stop_reason_ = "post_peak";
-        } else if (travel >= drop_travel_m_ + spec_.split_travel_fraction * peak_travel_m_) {
-            done_ = true;
-            stop_reason_ = "split_travel";
+        } else {
+            // The split is complete once the second largest fragment holds split_mass_fraction of the mass
+            // (counted every 10th sample after the drop); the travel limit stops a sphere that will not split.
+            if (split_checks_++ % 10 == 0 &&
+                find_fragments(sim.balls(), sim.joints()).mass_fraction(1) >= spec_.split_mass_fraction) {
+                done_ = true;
+                stop_reason_ = "split";
+            } else if (travel >= drop_travel_m_ + spec_.split_travel_fraction * peak_travel_m_) {
+                done_ = true;
+                stop_reason_ = "split_travel";
+            }
         }
     }
     if (!done_ && travel >= spec_.max_travel_fraction * initial_length_m_) {

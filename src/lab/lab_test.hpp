@@ -11,6 +11,7 @@
 #include "engine/simulation.hpp"
 #include "genesis/genesis.hpp"
 #include "lab/curves.hpp"
+#include "analysis/fragments.hpp"
 
 namespace crushlab {
 
@@ -26,7 +27,8 @@ struct LabTestSpec {
     LabTestKind kind = LabTestKind::BallPlane;
     double speed_m_per_s = 0.0;             ///< closing speed of the platens (UCS, Brazilian: half each side)
     double stop_fraction = 0.0;             ///< post-peak fraction (0.8 UCS and Brazilian, 0.3 ball–plane)
-    double split_travel_fraction = 0.1;     ///< ball–plane: plate travel after the drop, × displacement at peak
+    double split_mass_fraction = 0.1;       ///< ball–plane: split once the 2nd largest fragment holds this share
+    double split_travel_fraction = 2.0;     ///< ball–plane: at most this plate travel after the drop, × displacement at peak
     double max_travel_fraction = 0.1;       ///< stop when the closing displacement reaches this × the loaded size
     double platen_friction = 0.0;           ///< ball–platen friction coefficient
     std::vector<double> force_levels_n;     ///< ball–plane: snapshot when the force first reaches each level
@@ -63,7 +65,7 @@ public:
     /// One engine step, then the measurements, the crack records and the stop rule.
     void step(Simulation& sim);
     bool done() const { return done_; }
-    /// Why it stopped: "post_peak", "split_travel" (ball–plane), "max_travel".
+    /// Why it stopped: "post_peak" (UCS, Brazilian), "split" or "split_travel" (ball–plane), "max_travel".
     const std::string& stop_reason() const { return stop_reason_; }
 
     /// The columns of a curve sample, and whether the last step took one (then `sample()` is it).
@@ -124,6 +126,7 @@ private:
     std::vector<bool> level_taken_;
     double drop_travel_m_ = -1;      ///< ball–plane: travel when the post-peak rule fired
     double peak_travel_m_ = 0;
+    std::uint64_t split_checks_ = 0;  ///< samples since the drop (fragments are counted every 10th)
     std::string stop_reason_;
 };
 
