@@ -1,5 +1,5 @@
 // `crushlab paper --quick`: the three tests on small specimens and a report with every field filled
-// (slow tier: about two and a half minutes on two cores).
+// (slow tier: about 4 minutes on two cores).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
