@@ -21,11 +21,9 @@ namespace crushlab {
 Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source) {
     if (!c.specimen_file.empty()) {
         Specimen s = read_specimen(c.specimen_file);
-        const VesselSpec::Shape need =
-            c.test.kind == LabTestKind::BallPlane ? VesselSpec::Shape::Sphere : VesselSpec::Shape::Cylinder;
-        if (s.vessel.shape != need)
+        if (s.vessel.shape != lab_test_vessel(c.test.kind))
             throw InputError(c.path, 0, "test.specimen_file",
-                             c.specimen_file + " is not a " + (need == VesselSpec::Shape::Sphere ? "sphere" : "cylinder") +
+                             c.specimen_file + " is not a " + lab_test_vessel_name(c.test.kind) +
                                  " specimen, which the " + lab_test_name(c.test.kind) + " test needs");
         source = c.specimen_file;
         return s;

@@ -73,10 +73,9 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     }
     top.finish();
     if (c.genesis) {
-        const VesselSpec::Shape need = s.kind == LabTestKind::BallPlane ? VesselSpec::Shape::Sphere : VesselSpec::Shape::Cylinder;
-        if (c.genesis->vessel.shape != need)
+        if (c.genesis->vessel.shape != lab_test_vessel(s.kind))
             throw InputError(path, static_cast<int>(root.at_path("genesis.vessel").node()->source().begin.line), "genesis.vessel",
-                             std::string("must be \"") + (need == VesselSpec::Shape::Sphere ? "sphere" : "cylinder") +
+                             std::string("must be \"") + lab_test_vessel_name(s.kind) +
                                  "\" for the " + lab_test_name(s.kind) + " test");
         if (!import.empty()) c.genesis->imported = read_ball_list(import);  // only once every key is valid
     }

@@ -50,6 +50,12 @@ const char* lab_test_name(LabTestKind kind) {
     return "?";
 }
 
+VesselSpec::Shape lab_test_vessel(LabTestKind kind) {
+    return kind == LabTestKind::BallPlane ? VesselSpec::Shape::Sphere : VesselSpec::Shape::Cylinder;
+}
+
+const char* lab_test_vessel_name(LabTestKind kind) { return kind == LabTestKind::BallPlane ? "sphere" : "cylinder"; }
+
 double default_closing_speed(LabTestKind kind) {
     switch (kind) {
         case LabTestKind::Ucs: return 0.1;

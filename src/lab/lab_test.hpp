@@ -19,6 +19,11 @@ enum class LabTestKind { Ucs, Brazilian, BallPlane };
 /// "ucs", "brazilian", "ball_plane" (the summary's `test`).
 const char* lab_test_name(LabTestKind kind);
 
+/// The specimen shape a test needs (sphere for the ball–plane test, cylinder otherwise) and its name
+/// as the genesis case spells it ("sphere", "cylinder").
+VesselSpec::Shape lab_test_vessel(LabTestKind kind);
+const char* lab_test_vessel_name(LabTestKind kind);
+
 /// Default closing speeds [m/s], the fastest that passed both quasi-static checks (docs/validation.md).
 double default_closing_speed(LabTestKind kind);
 
