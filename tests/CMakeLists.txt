@@ -6,6 +6,7 @@ add_executable(crushlab_tests
   core/vec3_test.cpp
   contact/flat_joint_geometry_test.cpp
   contact/flat_joint_test.cpp
+  contact/flat_joint_reference_test.cpp
   model/ball_store_test.cpp
   search/neighbour_search_test.cpp
   engine/determinism_test.cpp

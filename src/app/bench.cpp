@@ -7,18 +7,18 @@
 #include "core/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
+#include "io/specimen_file.hpp"
 
 namespace crushlab {
 
-nlohmann::json run_bench(const BenchOptions& o) {
-    using Clock = std::chrono::steady_clock;
-    set_thread_count(o.threads);
-    const auto setup_start = Clock::now();
-    // The paper's balls: diameters uniform in [1.0, 1.6] mm, packed densely in a box.
-    const double d_min = 1.0e-3, d_max = 1.6e-3;
-    double side = 0.0;
-    std::vector<BallSpec> packing = dense_packing(o.balls, d_min, d_max, 0.37, o.seed, side);
+namespace {
 
+// The paper's balls: diameters uniform in [1.0, 1.6] mm, packed densely in a box.
+constexpr double kDiameterMin = 1.0e-3, kDiameterMax = 1.6e-3;
+
+Simulation linear_bench(const BenchOptions& o) {
+    double side = 0.0;
+    std::vector<BallSpec> packing = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
     SimulationSettings settings;
     settings.linear = {5e9, 2.5, 0.5};  // k_n ≈ 5e6 N/m for a mean pair, as the LAMMPS reference deck
     settings.damping = 0.0;
@@ -29,6 +29,55 @@ nlohmann::json run_bench(const BenchOptions& o) {
         sim.balls().add(b);
     }
     for (const Wall& w : box_walls({}, {side, side, side})) sim.add_wall(w);
+    return sim;
+}
+
+// A bonded specimen (the file's, or the paper's gypsum bonded on a dense packing with g_i = 0.2 mm) under
+// a uniform axial compression at 0.5 /s given as the balls' initial velocities, like the Yade reference:
+// every joint works, none breaks, no walls.
+Simulation bonded_bench(const BenchOptions& o) {
+    std::vector<BallSpec> balls;
+    FlatJointParams material;
+    JointTable joints;
+    if (!o.specimen.empty()) {
+        Specimen s = read_specimen(o.specimen);
+        balls = std::move(s.balls);
+        material = s.material;
+        joints = std::move(s.joints);
+    } else {
+        double side = 0.0;
+        balls = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
+        material.effective_modulus_pa = 8.0e9;  // the paper's Table 3 gypsum
+        material.stiffness_ratio = 3.0;
+        material.friction = 0.577;
+        material.bond_friction_angle_deg = 30.0;
+        material.installation_gap_m = 0.2e-3;
+    }
+    material.bond_tensile_strength_pa = material.bond_cohesion_pa = 1e12;  // elastic: nothing breaks
+    for (std::size_t k = 0; k < joints.size(); ++k) joints.tensile_strength_pa[k] = joints.cohesion_pa[k] = 1e12;
+    SimulationSettings settings;
+    settings.linear = {material.effective_modulus_pa, material.stiffness_ratio, material.friction};
+    settings.damping = 0.7;
+    Simulation sim(settings);
+    double z_lo = 1e300, z_hi = -1e300;
+    for (const BallSpec& b : balls) z_lo = std::min(z_lo, b.position_m.z), z_hi = std::max(z_hi, b.position_m.z);
+    const double z_mid = 0.5 * (z_lo + z_hi);
+    for (BallSpec b : balls) {
+        b.velocity_m_per_s = {0.0, 0.0, -0.5 * (b.position_m.z - z_mid)};
+        sim.balls().add(b);
+    }
+    if (o.specimen.empty()) sim.install_flat_joints(material);
+    else sim.adopt_flat_joints(std::move(joints), material);
+    return sim;
+}
+
+}  // namespace
+
+nlohmann::json run_bench(const BenchOptions& o) {
+    using Clock = std::chrono::steady_clock;
+    set_thread_count(o.threads);
+    const auto setup_start = Clock::now();
+    Simulation sim = o.model == "flat_joint" ? bonded_bench(o) : linear_bench(o);
     sim.run(50);  // warm-up: contacts formed, caches warm
     const double setup_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
 
@@ -58,12 +107,17 @@ nlohmann::json run_bench(const BenchOptions& o) {
     j["contacts_per_ball"] = static_cast<double>(ball_pairs) / n;
     j["coordination"] = 2.0 * static_cast<double>(ball_pairs) / n;
     j["candidate_pairs_per_ball"] = static_cast<double>(sim.ball_contacts().size()) / n;
-    j["joints_per_ball"] = 0.0;
+    std::size_t active_joints = 0;
+    for (std::uint8_t a : sim.joints().active) active_joints += a;
+    j["joints_per_ball"] = static_cast<double>(active_joints) / n;
+    j["joint_steps_per_second"] = static_cast<double>(active_joints) * static_cast<double>(o.steps) / wall_s;
+    if (!o.specimen.empty()) j["specimen"] = o.specimen;
     j["bytes_per_ball"] = static_cast<double>(sim.memory_bytes()) / n;
     j["time_step_s"] = sim.time_step_s();
     j["neighbour_rebuilds"] = sim.neighbour_rebuilds();
     j["stages_s"] = {{"neighbours", after.neighbours - before.neighbours},
                      {"contact_forces", after.contacts - before.contacts},
+                     {"joints", after.joints - before.joints},
                      {"walls", after.walls - before.walls},
                      {"gather", after.gather - before.gather},
                      {"integrate", after.integrate - before.integrate},

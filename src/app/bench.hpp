@@ -1,5 +1,5 @@
 #pragma once
-/// \file `crushlab bench`: throughput of the step on a dense random packing.
+/// \file `crushlab bench`: throughput of the step on a dense random packing or a specimen file.
 #include <cstdint>
 #include <string>
 
@@ -8,14 +8,15 @@
 namespace crushlab {
 
 struct BenchOptions {
-    std::string model = "linear";  ///< contact model; only "linear" so far
-    std::size_t balls = 30000;     ///< packing size
+    std::string model = "linear";  ///< "linear" (unbonded) or "flat_joint" (bonded)
+    std::size_t balls = 30000;     ///< packing size (ignored with a specimen)
     std::uint64_t steps = 1000;    ///< timed steps
     int threads = 0;               ///< 0: all cores
     std::uint64_t seed = 1;        ///< packing seed
+    std::string specimen;          ///< flat_joint: a specimen file (.clb) instead of a packing
 };
 
-/// Builds the packing (untimed), steps it (timed) and returns the measurements.
+/// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements.
 nlohmann::json run_bench(const BenchOptions& options);
 
 }  // namespace crushlab

@@ -60,7 +60,9 @@ int main(int argc, char** argv) {
 
     BenchOptions bench_options;
     CLI::App* bench = app.add_subcommand("bench", "Measure step throughput on a dense random packing (JSON on stdout)");
-    bench->add_option("--model", bench_options.model, "Contact model")->check(CLI::IsMember({"linear"}));
+    bench->add_option("--model", bench_options.model, "Contact model")->check(CLI::IsMember({"linear", "flat_joint"}));
+    bench->add_option("--specimen", bench_options.specimen, "flat_joint: bond-and-load this specimen file (.clb)")
+        ->check(CLI::ExistingFile);
     bench->add_option("--balls", bench_options.balls, "Number of balls")->check(CLI::Range(2, 10'000'000));
     bench->add_option("--steps", bench_options.steps, "Timed steps")->check(CLI::Range(1, 100'000'000));
     bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
@@ -122,7 +124,10 @@ int main(int argc, char** argv) {
         } else if (*info) {
             info_command(info_path, info_json);
         } else if (*bench) {
-            std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
+            if (!bench_options.specimen.empty() && bench_options.model != "flat_joint")
+                throw InputError("", 0, "", "--specimen needs --model flat_joint (a specimen is bonded)");
+            if (bench_options.specimen.empty())
+                std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
             std::cout << run_bench(bench_options).dump(2) << std::endl;
         }
     } catch (const InputError& e) {

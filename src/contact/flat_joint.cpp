@@ -63,64 +63,83 @@ void JointTable::add(std::uint32_t b1, std::uint32_t b2, JointType t, double rad
 JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinematics& kin, const FlatJointParams& p,
                                 std::vector<CrackEvent>& events) {
     JointStepResult result;
-    const Vec3 old_n = t.normal[k];
     const Vec3& n = kin.normal;
-    // Objectivity (flat-joint.md §2): the stored in-plane vectors follow the contact frame exactly.
-    const ContactFrameRotation rotation(old_n, n, kin.mean_rotation_rad);
-    auto carry = [&](const Vec3& v) { return in_plane(rotation(v), n); };
-    const Vec3 t1 = normalized(carry(t.axis1[k]));
+    // Objectivity (flat-joint.md §2): the frame follows the contact exactly; the in-plane state is stored
+    // on the frame, so only t1 is carried.
+    const ContactFrameRotation rotation(t.normal[k], n, kin.mean_rotation_rad);
+    const Vec3 t1 = normalized(in_plane(rotation(t.axis1[k]), n));
     const Vec3 t2 = cross(n, t1);
     t.axis1[k] = t1;
     t.normal[k] = n;
-    t.bend_rad[k] = carry(t.bend_rad[k]) + kin.bend_increment_rad;
-    t.shear_displacement_m[k] = carry(t.shear_displacement_m[k]) + kin.shear_increment_m;
+    const Vec2 bend = t.bend_rad[k] + Vec2{dot(kin.bend_increment_rad, t1), dot(kin.bend_increment_rad, t2)};
+    const Vec2 shear_step{dot(kin.shear_increment_m, t1), dot(kin.shear_increment_m, t2)};
+    t.bend_rad[k] = bend;
+    t.shear_displacement_m[k] += shear_step;
     t.surface_gap_m[k] += kin.normal_increment_m;
 
     const double radius = t.radius_m[k];
     const double kn = t.normal_stiffness[k];
     const double ks = kn / p.stiffness_ratio;
     const double g_s = t.surface_gap_m[k];
-    // Gap field g(x, y) = g_s + (θ_b × r)·n = g_s + r·(n × θ_b); on the unit layout the slopes scale by R̄.
-    const Vec3 slope = cross(n, t.bend_rad[k]);
-    const double a = dot(slope, t1) * radius, c = dot(slope, t2) * radius;
+    // Gap field g(x, y) = g_s + (θ_b × r)·n = g_s + r·(n × θ_b); n × θ_b = θ1·t2 − θ2·t1, so on the unit
+    // layout the slopes are a = −θ2·R̄, c = θ1·R̄.
+    const double a = -bend.y * radius, c = bend.x * radius;
     const double r2 = radius * radius, r3 = r2 * radius;
+    const double twist = kin.twist_increment_rad * radius;
+    const double sigma_c = t.tensile_strength_pa[k], cohesion = t.cohesion_pa[k], tan_phi = t.tan_friction_angle[k];
 
-    Vec3 force, moment;  // on ball2, about x_c
-    for (int e = 0; e < t.elements_per_joint; ++e) {
-        const std::size_t slot = t.element(k, e);
-        const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
+    // Sums on the frame: shear force (t1, t2), normal force (tension-positive), and the moments about x_c.
+    Vec2 shear_sum;
+    double normal_sum = 0.0, moment_x = 0.0, moment_y = 0.0, moment_n = 0.0;
+    // The joint's element slots through local pointers: the stores below cannot then be taken to alias
+    // the table's own members, and the loop keeps its operands in registers.
+    const std::size_t first = t.element(k, 0);
+    const int element_count = t.elements_per_joint;
+    const FlatJointElement* __restrict unit = t.unit_elements.data();
+    ElementState* __restrict states = t.element_state.data() + first;
+    Vec2* __restrict shears = t.element_shear_n.data() + first;
+    double* __restrict normals = t.element_normal_n.data() + first;
+    double* __restrict moments_x = t.element_moment_x.data() + first;
+    double* __restrict moments_y = t.element_moment_y.data() + first;
+    int bonded_left = t.bonded_elements[k];
+    for (int e = 0; e < element_count; ++e) {
+        const FlatJointElement& u = unit[e];
         const double area = u.area_m2 * r2;
-        const Vec3 centroid = (t1 * u.centroid_x_m + t2 * u.centroid_y_m) * radius;
-        const Vec3 shear_increment = kin.shear_increment_m + cross(n, centroid) * kin.twist_increment_rad;
-        Vec3 shear = carry(t.element_shear_n[slot]) - shear_increment * (ks * area);
+        const double cx = u.centroid_x_m * radius, cy = u.centroid_y_m * radius;  // centroid on (t1, t2)
+        // Element shear increment Δδ_s + (n × r_e)·Δθ_t, with n × r_e = cx·t2 − cy·t1.
+        const double ksa = ks * area;
+        Vec2 shear = shears[e] - Vec2{shear_step.x - u.centroid_y_m * twist, shear_step.y + u.centroid_x_m * twist} * ksa;
         double normal_force = 0.0, mx = 0.0, my = 0.0;
-        if (t.element_state[slot] == ElementState::Bonded) {
+        ElementState state = states[e];
+        if (state == ElementState::Bonded) {
             const ClosedGapIntegral full = full_gap_integral(g_s, a, c, u);
             normal_force = kn * full.gap_area_m3 * r2;
             mx = kn * full.gap_moment_x_m4 * r3;
             my = kn * full.gap_moment_y_m4 * r3;
             const double sigma = normal_force / area;
-            const double tau = norm(shear) / area;
-            const bool tension = sigma > t.tensile_strength_pa[k];
-            const bool sheared = !tension && tau > t.cohesion_pa[k] - sigma * t.tan_friction_angle[k];
+            const double tau2 = norm2(shear) / (area * area);
+            const bool tension = sigma > sigma_c;
+            const double shear_strength = cohesion - sigma * tan_phi;
+            const bool sheared = !tension && (shear_strength < 0.0 || tau2 > shear_strength * shear_strength);
             if (tension || sheared) {
                 CrackEvent ev;
                 ev.joint = static_cast<std::uint32_t>(k);
                 ev.element = static_cast<std::uint16_t>(e);
                 ev.mode = tension ? CrackMode::Tension : CrackMode::Shear;
-                ev.position_m = kin.contact_point_m + centroid;
+                ev.position_m = kin.contact_point_m + t1 * cx + t2 * cy;
                 ev.normal = n;
                 ev.size_m = 2.0 * std::sqrt(area / std::numbers::pi);
                 ev.sigma_pa = sigma;
-                ev.tau_pa = tau;
-                ev.energy_j = 0.5 * kn * r2 * flat_joint_gap_squared_integral(g_s, a, c, u) + 0.5 * norm2(shear) / (ks * area);
+                ev.tau_pa = std::sqrt(tau2);
+                ev.energy_j = 0.5 * kn * r2 * flat_joint_gap_squared_integral(g_s, a, c, u) + 0.5 * norm2(shear) / ksa;
                 events.push_back(ev);
                 ++result.breaks;
-                t.element_state[slot] = tension ? ElementState::BrokenTension : ElementState::BrokenShear;
-                --t.bonded_elements[k];
+                state = tension ? ElementState::BrokenTension : ElementState::BrokenShear;
+                states[e] = state;
+                --bonded_left;
             }
         }
-        if (t.element_state[slot] != ElementState::Bonded) {
+        if (state != ElementState::Bonded) {
             // Compression only, integrated exactly over the closed part; Coulomb slip.
             const ClosedGapIntegral closed = closed_gap_integral(g_s, a, c, u);
             normal_force = kn * closed.gap_area_m3 * r2;
@@ -129,24 +148,28 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
             const double limit = p.friction * std::max(-normal_force, 0.0);
             const double magnitude = norm(shear);
             if (magnitude > limit) {
-                result.slip_work_j += limit * (magnitude - limit) / (ks * area);
-                shear = magnitude > 0.0 ? shear * (limit / magnitude) : Vec3{};
+                result.slip_work_j += limit * (magnitude - limit) / ksa;
+                shear = magnitude > 0.0 ? shear * (limit / magnitude) : Vec2{};
             }
         }
-        t.element_shear_n[slot] = shear;
-        t.element_normal_n[slot] = normal_force;
-        t.element_moment_x[slot] = mx;
-        t.element_moment_y[slot] = my;
-        // F2 = Σ(−N_e·n + S_e); M2 = Σ(k_n∫g·x dA·t2 − k_n∫g·y dA·t1 + r_e × S_e) about x_c.
-        force += shear - n * normal_force;
-        moment += t2 * mx - t1 * my + cross(centroid, shear);
+        shears[e] = shear;
+        normals[e] = normal_force;
+        moments_x[e] = mx;
+        moments_y[e] = my;
+        shear_sum += shear;
+        normal_sum += normal_force;
+        moment_x += mx;
+        moment_y += my;
+        moment_n += cx * shear.y - cy * shear.x;  // (r_e × S_e)·n
     }
-    t.force[k] = force;
-    t.moment2[k] = moment;
+    t.bonded_elements[k] = static_cast<std::uint16_t>(bonded_left);
+    // F2 = Σ(−N_e·n + S_e); M2 = Σ(k_n∫g·x dA·t2 − k_n∫g·y dA·t1 + r_e × S_e) about x_c.
+    t.force[k] = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
+    t.moment2[k] = t2 * moment_x - t1 * moment_y + n * moment_n;
 
     const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
-    result.delete_joint = norm(t.shear_displacement_m[k]) > 2.0 * radius ||
-                          (t.bonded_elements[k] == 0 && g_s - t.initial_gap_m[k] > deletion_gap);
+    result.delete_joint = norm2(t.shear_displacement_m[k]) > 4.0 * r2 ||
+                          (bonded_left == 0 && g_s - t.initial_gap_m[k] > deletion_gap);
     return result;
 }
 

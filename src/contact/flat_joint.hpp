@@ -66,9 +66,11 @@ struct JointTable {
     std::vector<double> normal_stiffness;      ///< k_n per unit area [Pa/m]
     std::vector<double> initial_gap_m;         ///< g_0 [m]
     std::vector<double> surface_gap_m;         ///< g_s [m], > 0 open
-    std::vector<Vec3> bend_rad;                ///< θ_b, in the contact plane [rad]
-    std::vector<Vec3> shear_displacement_m;    ///< accumulated relative shear displacement δ_s [m]
-    std::vector<Vec3> axis1;                   ///< t1, the elements' angular origin
+    // In-plane state is stored as components on the joint's own frame (t1, t2 = n × t1), which follows
+    // the contact exactly (flat-joint.md §2): carrying the frame carries the state with it.
+    std::vector<Vec2> bend_rad;                ///< θ_b on (t1, t2) [rad]
+    std::vector<Vec2> shear_displacement_m;    ///< accumulated relative shear displacement δ_s on (t1, t2) [m]
+    std::vector<Vec3> axis1;                   ///< t1, the elements' angular origin (global)
     std::vector<Vec3> normal;                  ///< unit normal from ball1 to ball2 (last step)
     std::vector<double> tensile_strength_pa;   ///< σ_c of this joint
     std::vector<double> cohesion_pa;           ///< c of this joint
@@ -76,7 +78,7 @@ struct JointTable {
     std::vector<std::uint16_t> bonded_elements;  ///< bonded elements left
 
     std::vector<ElementState> element_state;
-    std::vector<Vec3> element_shear_n;         ///< shear force of each element on ball2 [N]
+    std::vector<Vec2> element_shear_n;         ///< shear force of each element on ball2, on (t1, t2) [N]
     std::vector<double> element_normal_n;      ///< normal force of each element, tension-positive [N]
     std::vector<double> element_moment_x, element_moment_y;  ///< k_n∫g·x dA, k_n∫g·y dA [N·m] (t1, t2)
 
@@ -85,6 +87,8 @@ struct JointTable {
     std::vector<Vec3> moment1, moment2;        ///< moments on ball1, ball2 about their centres [N·m]
 
     std::size_t size() const { return ball1.size(); }
+    /// The global vector of in-plane components v of joint k: v.x·t1 + v.y·t2.
+    Vec3 in_space(std::size_t k, const Vec2& v) const { return axis1[k] * v.x + cross(normal[k], axis1[k]) * v.y; }
     std::size_t element(std::size_t joint, int e) const {
         return joint * static_cast<std::size_t>(elements_per_joint) + static_cast<std::size_t>(e);
     }

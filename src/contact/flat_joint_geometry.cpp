@@ -62,6 +62,26 @@ void add_arcs(Moments& m, const ArcSums& s, double r, double g_s, double b, doub
 
 }  // namespace
 
+namespace {
+
+// Second moments about the interface centre: the element's own moments rotated into (x, y), plus the
+// parallel-axis terms. A full ring (ρ_e = 0) has I_uu = I_ww, so any radial axis will do there.
+void set_centre_moments(FlatJointElement& e) {
+    const double area = e.area_m2;
+    const double cx = e.centroid_x_m, cy = e.centroid_y_m;
+    double cu = 1.0, su = 0.0;
+    if (e.centroid_radius_m > 0.0) {
+        cu = cx / e.centroid_radius_m;
+        su = cy / e.centroid_radius_m;
+    }
+    const double iuu = e.i_uu_m4, iww = e.i_ww_m4;
+    e.i_xx_m4 = iuu * cu * cu + iww * su * su + area * cx * cx;
+    e.i_yy_m4 = iuu * su * su + iww * cu * cu + area * cy * cy;
+    e.i_xy_m4 = (iuu - iww) * cu * su + area * cx * cy;
+}
+
+}  // namespace
+
 std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, int sectors) {
     if (!(radius_m > 0.0) || !std::isfinite(radius_m))
         throw std::invalid_argument("flat-joint interface radius must be finite and > 0");
@@ -98,33 +118,11 @@ std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, in
             e.centroid_y_m = rho * sin_pi(mid);
             e.i_uu_m4 = i_uu;
             e.i_ww_m4 = i_ww;
+            set_centre_moments(e);
             out.push_back(e);
         }
     }
     return out;
-}
-
-ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept {
-    const double area = e.area_m2;
-    const double cx = e.centroid_x_m, cy = e.centroid_y_m;
-    // Unit radial axis u of the element (along its mid-angle). A full ring (ρ_e = 0) has I_uu = I_ww, so
-    // any axis will do there.
-    double cu = 1.0, su = 0.0;
-    if (e.centroid_radius_m > 0.0) {
-        cu = cx / e.centroid_radius_m;
-        su = cy / e.centroid_radius_m;
-    }
-    // Second moments about the interface centre: own moments rotated into (x, y), plus parallel axis.
-    const double iuu = e.i_uu_m4, iww = e.i_ww_m4;
-    const double ixx = iuu * cu * cu + iww * su * su + area * cx * cx;
-    const double iyy = iuu * su * su + iww * cu * cu + area * cy * cy;
-    const double ixy = (iuu - iww) * cu * su + area * cx * cy;
-    ClosedGapIntegral r;
-    r.gap_area_m3 = area * (g_s + a * cx + c * cy);
-    r.gap_moment_x_m4 = g_s * area * cx + a * ixx + c * ixy;
-    r.gap_moment_y_m4 = g_s * area * cy + a * ixy + c * iyy;
-    r.closed_area_m2 = area;
-    return r;
 }
 
 // Method. Work in the gradient frame: b = |∇g| = √(a² + c²), φ = atan2(c, a), p = x cos φ + y sin φ,

@@ -21,6 +21,7 @@ struct FlatJointElement {
     double centroid_x_m = 0.0, centroid_y_m = 0.0;  ///< centroid in the (t1, t2) plane [m]
     double i_uu_m4 = 0.0;  ///< ∫(u − ρ_e)² dA about its own centroid, u radial along the mid-angle [m⁴]
     double i_ww_m4 = 0.0;  ///< ∫w² dA, w tangential (u × w = n) [m⁴]
+    double i_xx_m4 = 0.0, i_yy_m4 = 0.0, i_xy_m4 = 0.0;  ///< ∫x² dA, ∫y² dA, ∫xy dA about the interface centre [m⁴]
 };
 
 /// The elements of an interface of radius radius_m [m] > 0 cut into `rings` ≥ 1 rings of equal width and
@@ -49,6 +50,15 @@ ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const Flat
 /// Integral of the same gap over the whole element (bonded elements, both signs carry load):
 /// ∫g dA = A_e·g(centroid), ∫g·x dA, ∫g·y dA from the element's own moments and the parallel-axis terms;
 /// closed_area_m2 = A_e. Never allocates, throws or logs.
-ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept;
+inline ClosedGapIntegral full_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept {
+    const double area = e.area_m2;
+    const double cx = e.centroid_x_m, cy = e.centroid_y_m;
+    ClosedGapIntegral r;
+    r.gap_area_m3 = area * (g_s + a * cx + c * cy);
+    r.gap_moment_x_m4 = g_s * area * cx + a * e.i_xx_m4 + c * e.i_xy_m4;
+    r.gap_moment_y_m4 = g_s * area * cy + a * e.i_xy_m4 + c * e.i_yy_m4;
+    r.closed_area_m2 = area;
+    return r;
+}
 
 }  // namespace crushlab

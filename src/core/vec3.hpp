@@ -33,6 +33,21 @@ inline double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
 /// Unit vector along a; a must not be zero.
 inline Vec3 normalized(const Vec3& a) { return a / norm(a); }
 
+/// Components of an in-plane vector in a contact's own frame (t1, t2): the flat joint stores its shear
+/// and bending state this way, so that the state follows the frame with no per-vector rotation.
+struct Vec2 {
+    double x = 0.0, y = 0.0;
+
+    constexpr Vec2& operator+=(const Vec2& o) { x += o.x; y += o.y; return *this; }
+    constexpr Vec2& operator-=(const Vec2& o) { x -= o.x; y -= o.y; return *this; }
+};
+constexpr Vec2 operator+(Vec2 a, const Vec2& b) { return a += b; }
+constexpr Vec2 operator-(Vec2 a, const Vec2& b) { return a -= b; }
+constexpr Vec2 operator*(const Vec2& a, double s) { return {a.x * s, a.y * s}; }
+constexpr bool operator==(const Vec2& a, const Vec2& b) { return a.x == b.x && a.y == b.y; }
+constexpr double norm2(const Vec2& a) { return a.x * a.x + a.y * a.y; }
+inline double norm(const Vec2& a) { return std::sqrt(norm2(a)); }
+
 /// Rotates v by the angle |w| about the axis w/|w| (Rodrigues' formula, exact for any angle).
 inline Vec3 rotate_by_vector(const Vec3& v, const Vec3& w) {
     const double angle = norm(w);
@@ -49,32 +64,43 @@ inline Vec3 rotate_by_vector(const Vec3& v, const Vec3& w) {
 class ContactFrameRotation {
 public:
     ContactFrameRotation(const Vec3& old_normal, const Vec3& new_normal, const Vec3& mean_rotation) {
-        const double angle = norm(mean_rotation);
-        spin_ = angle > 0.0;
-        if (spin_) {
-            spin_axis_ = mean_rotation / angle;
+        // Rodrigues with w = mean_rotation, θ = |w|: R v = v cos θ + (w × v) sin θ/θ + w (w·v)(1 − cos θ)/θ².
+        // A step turns a contact by a tiny angle; there the two factors come from their Taylor series in θ²,
+        // whose first omitted terms (θ⁶/5040, θ⁶/40320) are below 1e-21 for θ < 1e-3: exact to rounding,
+        // with no square root, division or sine.
+        spin_w_ = mean_rotation;
+        const double theta2 = norm2(mean_rotation);
+        spin_ = theta2 > 0.0;
+        if (theta2 < 1e-6) {
+            spin_cos_ = 1.0 - theta2 * (0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0)));
+            spin_sinc_ = 1.0 - theta2 * (1.0 / 6.0 - theta2 * (1.0 / 120.0));
+            spin_versine_ = 0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0));
+        } else {
+            const double angle = std::sqrt(theta2);
             spin_cos_ = std::cos(angle);
-            spin_sin_ = std::sin(angle);
+            spin_sinc_ = std::sin(angle) / angle;
+            spin_versine_ = (1.0 - spin_cos_) / theta2;
         }
         const Vec3 spun_normal = spin(old_normal);
         tilt_axis_ = cross(spun_normal, new_normal);  // |axis| = sin(tilt)
         tilt_cos_ = dot(spun_normal, new_normal);
         tilt_ = tilt_cos_ > -1.0 + 1e-15;
+        if (tilt_) tilt_scale_ = 1.0 / (1.0 + tilt_cos_);
     }
     Vec3 operator()(const Vec3& v) const {
         const Vec3 w = spin(v);
         if (!tilt_) return w;
-        return w * tilt_cos_ + cross(tilt_axis_, w) + tilt_axis_ * (dot(tilt_axis_, w) / (1.0 + tilt_cos_));
+        return w * tilt_cos_ + cross(tilt_axis_, w) + tilt_axis_ * (dot(tilt_axis_, w) * tilt_scale_);
     }
 
 private:
     Vec3 spin(const Vec3& v) const {
         if (!spin_) return v;
-        return v * spin_cos_ + cross(spin_axis_, v) * spin_sin_ + spin_axis_ * (dot(spin_axis_, v) * (1.0 - spin_cos_));
+        return v * spin_cos_ + cross(spin_w_, v) * spin_sinc_ + spin_w_ * (dot(spin_w_, v) * spin_versine_);
     }
     bool spin_ = false, tilt_ = false;
-    Vec3 spin_axis_, tilt_axis_;
-    double spin_cos_ = 1.0, spin_sin_ = 0.0, tilt_cos_ = 1.0;
+    Vec3 spin_w_, tilt_axis_;
+    double spin_cos_ = 1.0, spin_sinc_ = 1.0, spin_versine_ = 0.5, tilt_cos_ = 1.0, tilt_scale_ = 0.5;
 };
 
 /// Rotates v by the minimal rotation that takes unit vector from onto unit vector to (the rotation about

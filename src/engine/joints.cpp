@@ -116,7 +116,7 @@ void Simulation::compute_joint_forces(double dt) {
                 const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
                 const Vec3 d = b.position[j] - b.position[i];
                 const double dist = norm(d);
-                const Vec3 n = dist > 0.0 ? d / dist : joints_.normal[k];
+                const Vec3 n = dist > 0.0 ? d * (1.0 / dist) : joints_.normal[k];
                 const double gap = dist - b.radius[i] - b.radius[j];
                 const Vec3 xc = b.position[i] + n * (b.radius[i] + 0.5 * gap);
                 const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
@@ -179,9 +179,7 @@ double Simulation::joint_energy_j() const {
         const double radius = t.radius_m[k];
         const double kn = t.normal_stiffness[k];
         const double ks = kn / joint_params_.stiffness_ratio;
-        const Vec3 slope = cross(t.normal[k], t.bend_rad[k]);
-        const Vec3 t2 = cross(t.normal[k], t.axis1[k]);
-        const double a = dot(slope, t.axis1[k]) * radius, c = dot(slope, t2) * radius;
+        const double a = -t.bend_rad[k].y * radius, c = t.bend_rad[k].x * radius;  // as in flat_joint_step
         double energy = 0.0;
         for (int e = 0; e < t.elements_per_joint; ++e) {
             const std::size_t slot = t.element(k, e);

@@ -33,6 +33,7 @@ public:
         bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
     }
     void put(const Vec3& v) { put(v.x); put(v.y); put(v.z); }
+    void put(const Vec2& v) { put(v.x); put(v.y); }
     void put_string(const std::string& s) {
         put(static_cast<std::uint64_t>(s.size()));
         bytes += s;
@@ -72,7 +73,9 @@ public:
     void get_all(std::vector<T>& v, std::size_t n) {
         v.resize(n);
         for (T& x : v) {
-            if constexpr (std::is_same_v<T, Vec3>) x = vec3(); else x = get<T>();
+            if constexpr (std::is_same_v<T, Vec3>) x = vec3();
+            else if constexpr (std::is_same_v<T, Vec2>) x.x = get<double>(), x.y = get<double>();
+            else x = get<T>();
         }
     }
     bool done() const { return at_ == end_; }
@@ -202,7 +205,7 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     std::uint64_t size;
     std::memcpy(&version, bytes.data() + 8, 4);
     std::memcpy(&size, bytes.data() + 16, 8);
-    if (version != kSpecimenFormatVersion)
+    if (version != kSpecimenFormatVersion && version != 1)
         fail("format version " + std::to_string(version) + " is not supported (this crushlab reads version " +
              std::to_string(kSpecimenFormatVersion) + "); use the crushlab that wrote it");
     if (size != bytes.size() - kHeader - 8)
@@ -247,12 +250,31 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     const std::size_t e = joints * static_cast<std::size_t>(per_joint);
     r.get_all(t.ball1, joints); r.get_all(t.ball2, joints); r.get_all(t.type, joints); r.get_all(t.active, joints);
     r.get_all(t.radius_m, joints); r.get_all(t.normal_stiffness, joints); r.get_all(t.initial_gap_m, joints);
-    r.get_all(t.surface_gap_m, joints); r.get_all(t.bend_rad, joints); r.get_all(t.shear_displacement_m, joints);
+    // Version 1 held the in-plane state as global vectors: read them, then take their frame components.
+    std::vector<Vec3> bend_v1, slide_v1, shear_v1;
+    r.get_all(t.surface_gap_m, joints);
+    if (version == 1) r.get_all(bend_v1, joints), r.get_all(slide_v1, joints);
+    else r.get_all(t.bend_rad, joints), r.get_all(t.shear_displacement_m, joints);
     r.get_all(t.axis1, joints); r.get_all(t.normal, joints); r.get_all(t.tensile_strength_pa, joints);
     r.get_all(t.cohesion_pa, joints); r.get_all(t.tan_friction_angle, joints); r.get_all(t.bonded_elements, joints);
-    r.get_all(t.element_state, e); r.get_all(t.element_shear_n, e); r.get_all(t.element_normal_n, e);
+    r.get_all(t.element_state, e);
+    if (version == 1) r.get_all(shear_v1, e);
+    else r.get_all(t.element_shear_n, e);
+    r.get_all(t.element_normal_n, e);
     r.get_all(t.element_moment_x, e); r.get_all(t.element_moment_y, e);
     r.get_all(t.force, joints); r.get_all(t.moment1, joints); r.get_all(t.moment2, joints);
+    if (version == 1) {
+        t.bend_rad.resize(joints);
+        t.shear_displacement_m.resize(joints);
+        t.element_shear_n.resize(e);
+        for (std::size_t k = 0; k < joints; ++k) {
+            const Vec3 t1 = t.axis1[k], t2 = cross(t.normal[k], t1);
+            auto on_frame = [&](const Vec3& v) { return Vec2{dot(v, t1), dot(v, t2)}; };
+            t.bend_rad[k] = on_frame(bend_v1[k]);
+            t.shear_displacement_m[k] = on_frame(slide_v1[k]);
+            for (int el = 0; el < per_joint; ++el) t.element_shear_n[t.element(k, el)] = on_frame(shear_v1[t.element(k, el)]);
+        }
+    }
     for (std::size_t k = 0; k < joints; ++k)
         if (t.ball1[k] >= balls || t.ball2[k] >= balls) r.fail("joint " + std::to_string(k) + " names a ball that is not in the file");
     if (!r.done()) r.fail("it has data after its last section");

@@ -84,10 +84,10 @@ TEST(FlatJointObjectivity, PreloadedPairTurnedAndTranslatedRigidlyKeepsItsState)
     b.velocity[0] = b.velocity[1] = {};
     const JointTable& t = sim.joints();
     const Vec3 frame0[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    const Vec3 bend0 = in_frame(t.bend_rad[0], frame0);
-    const Vec3 slide0 = in_frame(t.shear_displacement_m[0], frame0);
+    const Vec3 bend0 = in_frame(t.in_space(0, t.bend_rad[0]), frame0);
+    const Vec3 slide0 = in_frame(t.in_space(0, t.shear_displacement_m[0]), frame0);
     Vec3 shear0[3];
-    for (int e = 0; e < 3; ++e) shear0[e] = in_frame(t.element_shear_n[t.element(0, e)], frame0);
+    for (int e = 0; e < 3; ++e) shear0[e] = in_frame(t.in_space(0, t.element_shear_n[t.element(0, e)]), frame0);
     const double gap0 = t.surface_gap_m[0];
     ASSERT_GT(norm(bend0), 1e-6);
     ASSERT_GT(norm(slide0), 1e-9);
@@ -107,9 +107,9 @@ TEST(FlatJointObjectivity, PreloadedPairTurnedAndTranslatedRigidlyKeepsItsState)
     auto expect_same = [](const Vec3& now, const Vec3& before, const char* what) {
         EXPECT_NEAR(norm(now - before) / norm(before), 0.0, 1e-9) << what;
     };
-    expect_same(in_frame(t.bend_rad[0], frame), bend0, "bend rotation");
-    expect_same(in_frame(t.shear_displacement_m[0], frame), slide0, "shear displacement");
-    for (int e = 0; e < 3; ++e) expect_same(in_frame(t.element_shear_n[t.element(0, e)], frame), shear0[e], "element shear");
+    expect_same(in_frame(t.in_space(0, t.bend_rad[0]), frame), bend0, "bend rotation");
+    expect_same(in_frame(t.in_space(0, t.shear_displacement_m[0]), frame), slide0, "shear displacement");
+    for (int e = 0; e < 3; ++e) expect_same(in_frame(t.in_space(0, t.element_shear_n[t.element(0, e)]), frame), shear0[e], "element shear");
     EXPECT_NEAR(t.surface_gap_m[0] / gap0, 1.0, 1e-9);
 }
 

@@ -107,8 +107,8 @@ TEST_F(SmallSpecimens, DamagedSpecimenFilesAreRefusedWithTheReason) {
     flipped[bytes.size() / 3] ^= 0x10;
     refused(flipped, "checksum");
     std::string newer = bytes;
-    newer[8] = 2;  // format version 2
-    refused(newer, "version 2");
+    newer[8] = static_cast<char>(kSpecimenFormatVersion + 1);  // a newer format version
+    refused(newer, "version " + std::to_string(kSpecimenFormatVersion + 1));
     refused("not a specimen at all, just text", "magic");
 }
 
