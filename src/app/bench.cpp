@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
+#include "core/error.hpp"
 #include "io/specimen_file.hpp"
 
 namespace crushlab {
@@ -16,9 +19,53 @@ namespace {
 // The paper's balls: diameters uniform in [1.0, 1.6] mm, packed densely in a box.
 constexpr double kDiameterMin = 1.0e-3, kDiameterMax = 1.6e-3;
 
-Simulation linear_bench(const BenchOptions& o) {
+// A plain "x y z r" packing [m], one ball a line ('#' starts a comment), in space order.
+std::vector<BallSpec> read_xyzr(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "", "cannot be opened");
+    std::vector<BallSpec> balls;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+        std::istringstream fields(line);
+        BallSpec b;
+        if (!(fields >> b.position_m.x)) continue;  // blank or comment line
+        std::string rest;
+        if (!(fields >> b.position_m.y >> b.position_m.z >> b.radius_m) || (fields >> rest) || !(b.radius_m > 0.0))
+            throw InputError(path, number, "", "expected four numbers 'x y z r' in metres with r > 0");
+        b.density_kg_per_m3 = 2650.0;
+        balls.push_back(b);
+    }
+    if (balls.size() < 2) throw InputError(path, 0, "", "holds fewer than two balls");
+    sort_spatially(balls);
+    return balls;
+}
+
+// The balls of a bench: the packing file's, or a dense random packing of the paper's balls in a box.
+std::vector<BallSpec> bench_balls(const BenchOptions& o, Vec3& box_lo, Vec3& box_hi) {
+    if (!o.packing.empty()) {
+        std::vector<BallSpec> balls = read_xyzr(o.packing);
+        box_lo = {1e300, 1e300, 1e300};
+        box_hi = -box_lo;
+        for (const BallSpec& b : balls)
+            for (int a = 0; a < 3; ++a) {
+                box_lo[a] = std::min(box_lo[a], b.position_m[a] - b.radius_m);
+                box_hi[a] = std::max(box_hi[a], b.position_m[a] + b.radius_m);
+            }
+        return balls;
+    }
     double side = 0.0;
-    std::vector<BallSpec> packing = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
+    std::vector<BallSpec> balls = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
+    box_lo = {};
+    box_hi = {side, side, side};
+    return balls;
+}
+
+Simulation linear_bench(const BenchOptions& o) {
+    Vec3 lo, hi;
+    std::vector<BallSpec> packing = bench_balls(o, lo, hi);
     SimulationSettings settings;
     settings.linear = {5e9, 2.5, 0.5};  // k_n ≈ 5e6 N/m for a mean pair, as the LAMMPS reference deck
     settings.damping = 0.0;
@@ -28,7 +75,7 @@ Simulation linear_bench(const BenchOptions& o) {
         b.radius_m *= 1.005;  // compress the packing slightly so that it carries load, as the reference
         sim.balls().add(b);
     }
-    for (const Wall& w : box_walls({}, {side, side, side})) sim.add_wall(w);
+    for (const Wall& w : box_walls(lo, hi)) sim.add_wall(w);
     return sim;
 }
 
@@ -45,13 +92,13 @@ Simulation bonded_bench(const BenchOptions& o) {
         material = s.material;
         joints = std::move(s.joints);
     } else {
-        double side = 0.0;
-        balls = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
+        Vec3 lo, hi;
+        balls = bench_balls(o, lo, hi);
         material.effective_modulus_pa = 8.0e9;  // the paper's Table 3 gypsum
         material.stiffness_ratio = 3.0;
         material.friction = 0.577;
         material.bond_friction_angle_deg = 30.0;
-        material.installation_gap_m = 0.2e-3;
+        material.installation_gap_m = o.installation_gap_m;
     }
     material.bond_tensile_strength_pa = material.bond_cohesion_pa = 1e12;  // elastic: nothing breaks
     for (std::size_t k = 0; k < joints.size(); ++k) joints.tensile_strength_pa[k] = joints.cohesion_pa[k] = 1e12;
@@ -112,6 +159,8 @@ nlohmann::json run_bench(const BenchOptions& o) {
     j["joints_per_ball"] = static_cast<double>(active_joints) / n;
     j["joint_steps_per_second"] = static_cast<double>(active_joints) * static_cast<double>(o.steps) / wall_s;
     if (!o.specimen.empty()) j["specimen"] = o.specimen;
+    if (!o.packing.empty()) j["packing"] = o.packing;
+    if (o.model == "flat_joint" && o.specimen.empty()) j["installation_gap_m"] = o.installation_gap_m;
     j["bytes_per_ball"] = static_cast<double>(sim.memory_bytes()) / n;
     j["time_step_s"] = sim.time_step_s();
     j["neighbour_rebuilds"] = sim.neighbour_rebuilds();

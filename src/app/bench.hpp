@@ -14,6 +14,8 @@ struct BenchOptions {
     int threads = 0;               ///< 0: all cores
     std::uint64_t seed = 1;        ///< packing seed
     std::string specimen;          ///< flat_joint: a specimen file (.clb) instead of a packing
+    std::string packing;           ///< a plain "x y z r" file [m] (density 2650 kg/m³) instead of a packing
+    double installation_gap_m = 0.2e-3;  ///< flat_joint without a specimen: g_i
 };
 
 /// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements.

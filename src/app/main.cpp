@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
     bench->add_option("--model", bench_options.model, "Contact model")->check(CLI::IsMember({"linear", "flat_joint"}));
     bench->add_option("--specimen", bench_options.specimen, "flat_joint: bond-and-load this specimen file (.clb)")
         ->check(CLI::ExistingFile);
+    bench->add_option("--packing", bench_options.packing, "Step these balls ('x y z r' lines, metres) instead of a packing")
+        ->check(CLI::ExistingFile);
+    bench->add_option("--gap", bench_options.installation_gap_m, "flat_joint: installation gap g_i [m] (default 0.2 mm)")
+        ->check(CLI::NonNegativeNumber);
     bench->add_option("--balls", bench_options.balls, "Number of balls")->check(CLI::Range(2, 10'000'000));
     bench->add_option("--steps", bench_options.steps, "Timed steps")->check(CLI::Range(1, 100'000'000));
     bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
@@ -126,7 +130,9 @@ int main(int argc, char** argv) {
         } else if (*bench) {
             if (!bench_options.specimen.empty() && bench_options.model != "flat_joint")
                 throw InputError("", 0, "", "--specimen needs --model flat_joint (a specimen is bonded)");
-            if (bench_options.specimen.empty())
+            if (!bench_options.specimen.empty() && !bench_options.packing.empty())
+                throw InputError("", 0, "", "--specimen and --packing: give one of them");
+            if (bench_options.specimen.empty() && bench_options.packing.empty())
                 std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
             std::cout << run_bench(bench_options).dump(2) << std::endl;
         }

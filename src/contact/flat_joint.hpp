@@ -92,6 +92,10 @@ struct JointTable {
     std::size_t element(std::size_t joint, int e) const {
         return joint * static_cast<std::size_t>(elements_per_joint) + static_cast<std::size_t>(e);
     }
+    /// Reserves room for n joints in every array (set elements_per_joint first).
+    void reserve(std::size_t n);
+    /// Bytes held by the arrays (capacities).
+    std::size_t memory_bytes() const;
     /// Appends a stress-free joint; element states follow the type.
     void add(std::uint32_t b1, std::uint32_t b2, JointType t, double radius, double kn, double g0,
              const Vec3& n, double sigma_c, double cohesion, double tan_phi);

@@ -39,6 +39,7 @@ std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
               JointType::Gapped);
     for (std::size_t k = n; k > 1; --k) std::swap(types[k - 1], types[rng.below(k)]);  // Fisher–Yates
     const double tan_phi = std::tan(p.bond_friction_angle_deg * std::numbers::pi / 180.0);
+    joints_.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
         const auto [i, j] = pairs[k];
         const double ri = balls_.radius[i], rj = balls_.radius[j];

@@ -414,6 +414,8 @@ std::size_t Simulation::memory_bytes() const {
              bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);
     total += bytes(adjacency_.offsets) + bytes(adjacency_.entries) + bytes(wall_adjacency_.offsets) +
              bytes(wall_adjacency_.entries) + bytes(reference_positions_);
+    total += joints_.memory_bytes() + bytes(joint_adjacency_.offsets) + bytes(joint_adjacency_.entries) +
+             bytes(joint_delete_);
     return total;
 }
 

@@ -102,7 +102,7 @@ public:
     /// Forces a neighbour rebuild at the next step (after balls or radii were edited by hand).
     void invalidate_neighbours() { neighbours_valid_ = false; }
     const StageTimes& stage_times() const { return times_; }
-    /// Bytes held by the ball store, the contact tables and the neighbour data (capacities).
+    /// Bytes held by the ball store, the contact and joint tables and the neighbour data (capacities).
     std::size_t memory_bytes() const;
 
 private:
