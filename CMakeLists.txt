@@ -60,6 +60,7 @@ add_library(crushlab_lib
   src/contact/flat_joint.cpp
   src/search/neighbour_search.cpp
   src/engine/simulation.cpp
+  src/engine/state.cpp
   src/engine/joints.cpp
   src/genesis/random_packing.cpp
   src/genesis/genesis.cpp
@@ -69,6 +70,7 @@ add_library(crushlab_lib
   src/io/genesis_case.cpp
   src/io/csv_writer.cpp
   src/io/crack_log.cpp
+  src/io/binary_archive.cpp
   src/io/specimen_file.cpp
   src/io/vtk_writer.cpp
   src/io/run_directory.cpp

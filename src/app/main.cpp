@@ -1,5 +1,6 @@
 /// \file The crushlab command line: parse, call, report. Exit status: 0 success, 1 failure while running,
 /// 2 bad input (nothing written).
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 
@@ -112,7 +113,13 @@ int main(int argc, char** argv) {
                 o.progress = !quiet;
                 o.cache_dir = cache_dir;
                 o.existing = policy(force, resume);
-                run_lab(parse_lab_case(text, case_path), o);
+                try {
+                    run_lab(parse_lab_case(text, case_path), o);
+                } catch (const RunInterrupted& e) {
+                    std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
+                                 e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), o.out_dir.c_str());
+                    return 128 + e.signal;
+                }
             } else {
                 run_options.progress = !quiet;
                 run_options.existing = policy(force, resume);

@@ -1,6 +1,7 @@
 #include "app/run_lab.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,6 +11,7 @@
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/binary_archive.hpp"
 #include "io/crack_log.hpp"
 #include "io/csv_writer.hpp"
 #include "io/specimen_cache.hpp"
@@ -17,6 +19,36 @@
 #include "io/vtk_writer.hpp"
 
 namespace crushlab {
+namespace {
+
+constexpr char kCheckpointMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'C'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr const char* kCheckpointFile = "checkpoint.clc";
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void note_signal(int sig) { g_signal = sig; }
+
+// SIGINT and SIGTERM are noted (the run loop checks between steps) while a run is in progress.
+class SignalGuard {
+public:
+    SignalGuard() {
+        g_signal = 0;
+        old_int_ = std::signal(SIGINT, note_signal);
+        old_term_ = std::signal(SIGTERM, note_signal);
+    }
+    ~SignalGuard() {
+        std::signal(SIGINT, old_int_);
+        std::signal(SIGTERM, old_term_);
+    }
+    SignalGuard(const SignalGuard&) = delete;
+    SignalGuard& operator=(const SignalGuard&) = delete;
+
+private:
+    void (*old_int_)(int) = SIG_DFL;
+    void (*old_term_)(int) = SIG_DFL;
+};
+
+}  // namespace
 
 Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source) {
     if (!c.specimen_file.empty()) {
@@ -48,15 +80,18 @@ Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progr
 nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     namespace fs = std::filesystem;
     const fs::path dir(o.out_dir);
-    // Refuse an occupied directory before any work.
+    const fs::path checkpoint_path = dir / kCheckpointFile;
+    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
+    bool resuming = false;
     if (o.existing != ExistingRun::Replace && fs::exists(dir) && !fs::is_empty(dir)) {
         if (prepare_run_directory(o.out_dir, o.existing)) {
             if (o.progress) std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
             return nlohmann::json::parse(read_file((dir / "summary.json").string()));
         }
-        if (o.progress)
-            std::fprintf(stderr, "%s: incomplete; this version has no checkpoints yet, so the run restarts from the "
-                                 "beginning\n", o.out_dir.c_str());
+        resuming = fs::exists(checkpoint_path);
+        if (!resuming && o.progress)
+            std::fprintf(stderr, "%s: incomplete and without a checkpoint, so the run restarts from the beginning\n",
+                         o.out_dir.c_str());
     }
     set_thread_count(o.threads);
     std::string source;
@@ -70,12 +105,43 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     LabTest test(c.test, specimen.vessel);
     test.setup(sim);
 
-    prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
-    fs::create_directories(dir / "vtk");
-    CsvWriter history((dir / "history.csv").string(), test.columns());
-    CrackLogWriter cracks((dir / "cracks.csv").string());
-    PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
+    // A checkpoint: the streams' positions, the snapshots so far, the engine and the test.
     nlohmann::json snapshots = nlohmann::json::array();
+    StreamPosition history_at, cracks_at;
+    std::vector<std::pair<double, std::string>> series;
+    double wall_before_s = 0.0;
+    if (resuming) {
+        try {
+            const std::string bytes = read_file(checkpoint_path.string());
+            std::uint32_t version = 0;
+            BinaryReader r = open_sealed(bytes, kCheckpointMagic, 1, kCheckpointVersion, checkpoint_path.string(),
+                                         "is not a valid checkpoint", version);
+            if (r.get<std::uint64_t>() != c.text_hash)
+                r.fail("it was written for another text of " + c.path + " (give --force to start again)");
+            history_at = r.get<StreamPosition>();
+            cracks_at = r.get<StreamPosition>();
+            wall_before_s = r.get<double>();
+            snapshots = nlohmann::json::parse(r.string());
+            series.resize(r.get<std::uint64_t>() & 0xffff);
+            for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
+            sim.load_state(r);
+            test.load_state(r);
+            if (!r.done()) r.fail("it has data after its last section");
+        } catch (const std::exception& e) {
+            throw InputError(checkpoint_path.string(), 0, "", std::string("cannot resume: ") + e.what() +
+                                                                 "; give --force to start the run again");
+        }
+        if (o.progress)
+            std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
+                         static_cast<unsigned long long>(sim.step_count()));
+    } else {
+        prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
+    }
+    fs::create_directories(dir / "vtk");
+    CsvWriter history((dir / "history.csv").string(), test.columns(), resuming ? &history_at : nullptr);
+    CrackLogWriter cracks((dir / "cracks.csv").string(), resuming ? &cracks_at : nullptr);
+    PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
+    pvd.restore(series);
     auto snapshot = [&](const std::string& label, const std::vector<std::int32_t>* fragment = nullptr) {
         if (!c.vtk) return;
         const std::string name = "balls_" + label + ".vtu";
@@ -89,18 +155,66 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         std::fprintf(stderr, "crushlab %s test %s: %zu balls, %zu joints, closing speed %.4g m/s, %d threads\n", name,
                      c.path.c_str(), sim.balls().size(), sim.joints().size(), test.closing_speed_m_per_s(), thread_count());
     const auto start = std::chrono::steady_clock::now();
+    auto elapsed_s = [&] { return wall_before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    auto write_checkpoint = [&] {
+        BinaryWriter w;
+        w.put(c.text_hash);
+        w.put(history.position());
+        w.put(cracks.position());
+        w.put(elapsed_s());
+        w.put_string(snapshots.dump());
+        w.put(static_cast<std::uint64_t>(pvd.entries().size()));
+        for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
+        sim.save_state(w);
+        test.save_state(w);
+        write_file_atomic(checkpoint_path.string(), seal(kCheckpointMagic, kCheckpointVersion, w.bytes));
+    };
+    auto write_status = [&](const std::string& status, const std::string& reason) {
+        nlohmann::json j = {{"status", status}, {"reason", reason}, {"test", name}, {"case", c.path},
+                            {"step", sim.step_count()}, {"time_s", sim.time_s()}, {"wall_seconds", elapsed_s()},
+                            {"crushlab_version", CRUSHLAB_VERSION}};
+        if (fs::exists(checkpoint_path)) j["checkpoint"] = kCheckpointFile;
+        write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    };
     Progress progress(o.progress);
-    snapshot("initial");
-    history.row(test.sample());
-    while (!test.done()) {
-        test.step(sim);
-        if (!sim.step_cracks().empty()) {
-            const auto [force, travel] = test.current_load(sim);
-            cracks.write(sim.step_cracks(), CrackLoad{force, travel});
+    if (!resuming) {
+        snapshot("initial");
+        history.row(test.sample());
+    }
+    SignalGuard signals;
+    auto last_checkpoint = std::chrono::steady_clock::now();
+    try {
+        while (!test.done()) {
+            test.step(sim);
+            if (!sim.step_cracks().empty()) {
+                const auto [force, travel] = test.current_load(sim);
+                cracks.write(sim.step_cracks(), CrackLoad{force, travel});
+            }
+            if (test.sampled()) history.row(test.sample());
+            if (const auto label = test.snapshot_request(); label && *label != "final") snapshot(*label);
+            progress.update(-1.0, sim.step_count(), false, test.describe());
+            if (g_signal != 0) {
+                const int sig = g_signal;
+                write_checkpoint();
+                write_status("interrupted", sig == SIGINT ? "SIGINT" : "SIGTERM");
+                throw RunInterrupted(sig, sim.step_count());
+            }
+            const bool by_steps = c.checkpoint_every_steps > 0 && sim.step_count() % c.checkpoint_every_steps == 0;
+            bool by_time = false;
+            if (c.checkpoint_every_s > 0.0 && sim.step_count() % 64 == 0) {
+                const auto now = std::chrono::steady_clock::now();
+                by_time = std::chrono::duration<double>(now - last_checkpoint).count() >= c.checkpoint_every_s;
+            }
+            if (by_steps || by_time) {
+                write_checkpoint();
+                last_checkpoint = std::chrono::steady_clock::now();
+            }
         }
-        if (test.sampled()) history.row(test.sample());
-        if (const auto label = test.snapshot_request(); label && *label != "final") snapshot(*label);
-        progress.update(-1.0, sim.step_count(), false, test.describe());
+    } catch (const RunInterrupted&) {
+        throw;
+    } catch (const std::exception& e) {
+        write_status("failed", e.what());
+        throw;
     }
     history.flush();
     cracks.flush();
@@ -118,7 +232,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         }
         write_file_atomic((dir / "fragments.csv").string(), csv);
     }
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall_s = elapsed_s();
 
     nlohmann::json j;
     j["status"] = "complete";
@@ -160,6 +274,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                     {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    std::error_code ec;
+    fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work
     if (o.progress)
         std::fprintf(stderr, "done (%s): %llu steps in %s, %.3g ball-steps/s; %zu tension and %zu shear cracks. "
                              "Results in %s\n",

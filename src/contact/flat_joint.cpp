@@ -29,19 +29,6 @@ Vec3 joint_axis_for(const Vec3& n) {
     return normalized(in_plane(e, n));
 }
 
-namespace {
-
-// Applies f to every per-joint array and g to every per-element array of a table.
-template <class Table, class PerJoint, class PerElement>
-void for_each_array(Table& t, PerJoint&& f, PerElement&& g) {
-    f(t.ball1); f(t.ball2); f(t.type); f(t.active); f(t.radius_m); f(t.normal_stiffness); f(t.initial_gap_m);
-    f(t.surface_gap_m); f(t.bend_rad); f(t.shear_displacement_m); f(t.axis1); f(t.normal); f(t.tensile_strength_pa);
-    f(t.cohesion_pa); f(t.tan_friction_angle); f(t.bonded_elements); f(t.force); f(t.moment1); f(t.moment2);
-    g(t.element_state); g(t.element_shear_n); g(t.element_normal_n); g(t.element_moment_x); g(t.element_moment_y);
-}
-
-}  // namespace
-
 void JointTable::reserve(std::size_t n) {
     const std::size_t e = n * static_cast<std::size_t>(elements_per_joint);
     for_each_array(*this, [n](auto& v) { v.reserve(n); }, [e](auto& v) { v.reserve(e); });

@@ -101,6 +101,18 @@ struct JointTable {
              const Vec3& n, double sigma_c, double cohesion, double tan_phi);
 };
 
+/// Applies per_joint to every per-joint array and per_element to every per-element array of a table
+/// (JointTable or const JointTable), in a fixed order: reserving, counting bytes, checkpoints.
+template <class Table, class PerJoint, class PerElement>
+void for_each_array(Table& t, PerJoint&& per_joint, PerElement&& per_element) {
+    auto& f = per_joint;
+    auto& g = per_element;
+    f(t.ball1); f(t.ball2); f(t.type); f(t.active); f(t.radius_m); f(t.normal_stiffness); f(t.initial_gap_m);
+    f(t.surface_gap_m); f(t.bend_rad); f(t.shear_displacement_m); f(t.axis1); f(t.normal); f(t.tensile_strength_pa);
+    f(t.cohesion_pa); f(t.tan_friction_angle); f(t.bonded_elements); f(t.force); f(t.moment1); f(t.moment2);
+    g(t.element_state); g(t.element_shear_n); g(t.element_normal_n); g(t.element_moment_x); g(t.element_moment_y);
+}
+
 /// The kinematics of one joint for one step (from the engine).
 struct JointKinematics {
     Vec3 normal;             ///< current unit normal from ball1 to ball2

@@ -11,6 +11,9 @@
 
 namespace crushlab {
 
+class BinaryWriter;
+class BinaryReader;
+
 /// Settings of the engine (all SI).
 struct SimulationSettings {
     LinearParams linear;                ///< linear model of unbonded ball–ball and ball–wall contacts
@@ -102,6 +105,14 @@ public:
     /// Forces a neighbour rebuild at the next step (after balls or radii were edited by hand).
     void invalidate_neighbours() { neighbours_valid_ = false; }
     const StageTimes& stage_times() const { return times_; }
+    /// Writes everything the next step depends on (a checkpoint's engine part; docs/reliability.md):
+    /// balls, walls, contacts and joints with their history, the neighbour list's reference positions,
+    /// the time-step state, step and time. The settings are not written (they come from the case).
+    void save_state(BinaryWriter& w) const;
+    /// Restores a state saved by a simulation built the same way (the same balls in the same order);
+    /// the next step is then bitwise the one the saved simulation would have taken. Throws InputError
+    /// through the reader on a mismatch or a damaged record.
+    void load_state(BinaryReader& r);
     /// Bytes held by the ball store, the contact and joint tables and the neighbour data (capacities).
     std::size_t memory_bytes() const;
 

@@ -25,9 +25,17 @@ const char* CrackLogWriter::header() {
            "sigma_pa,tau_pa,energy_j,load_force_n,load_displacement_m";
 }
 
-CrackLogWriter::CrackLogWriter(const std::string& path) : out_(path, std::ios::binary | std::ios::trunc) {
+CrackLogWriter::CrackLogWriter(const std::string& path, const StreamPosition* resume) {
+    if (resume) cut_stream_back(path, *resume);
+    out_.open(path, std::ios::binary | (resume ? std::ios::app : std::ios::trunc));
     if (!out_) throw std::runtime_error("cannot write " + path);
-    out_ << header() << '\n';
+    if (resume) rows_ = resume->rows;
+    else out_ << header() << '\n';
+}
+
+StreamPosition CrackLogWriter::position() {
+    out_.flush();
+    return {static_cast<std::uint64_t>(out_.tellp()), rows_};
 }
 
 void CrackLogWriter::write(const std::vector<CrackEvent>& events, const CrackLoad& load) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "contact/flat_joint.hpp"
+#include "io/csv_writer.hpp"
 
 namespace crushlab {
 
@@ -16,11 +17,14 @@ struct CrackLoad {
 
 class CrackLogWriter {
 public:
-    explicit CrackLogWriter(const std::string& path);
+    /// Opens path and writes the header; with resume, cuts the file back to that position and appends.
+    explicit CrackLogWriter(const std::string& path, const StreamPosition* resume = nullptr);
     /// Appends the events (in the order given) with the current load.
     void write(const std::vector<CrackEvent>& events, const CrackLoad& load);
     void flush() { out_.flush(); }
     std::size_t rows() const { return rows_; }
+    /// Flushes and returns the position (for a checkpoint).
+    StreamPosition position();
 
     /// The header line (without newline), for readers and tests.
     static const char* header();

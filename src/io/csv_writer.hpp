@@ -1,19 +1,32 @@
 #pragma once
 /// \file A streamed CSV table: header once, rows appended with full double precision.
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
 
 namespace crushlab {
 
+/// Where a streamed file stood at a checkpoint: its size and its data rows.
+struct StreamPosition {
+    std::uint64_t bytes = 0, rows = 0;
+};
+
+/// Cuts the file at path back to at.bytes (a resumed run continues from there). Throws
+/// std::runtime_error when the file is shorter or cannot be cut.
+void cut_stream_back(const std::string& path, const StreamPosition& at);
+
 class CsvWriter {
 public:
-    /// Opens path for writing and writes the header (column names carry their units).
-    CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+    /// Opens path for writing and writes the header (column names carry their units). With resume, the
+    /// file is instead cut back to that position and appended to.
+    CsvWriter(const std::string& path, const std::vector<std::string>& columns, const StreamPosition* resume = nullptr);
     /// Appends one row; values.size() must equal the number of columns.
     void row(const std::vector<double>& values);
     void flush() { out_.flush(); }
     std::size_t rows() const { return rows_; }
+    /// Flushes and returns the position (for a checkpoint).
+    StreamPosition position();
 
 private:
     std::ofstream out_;

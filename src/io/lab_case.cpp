@@ -1,5 +1,7 @@
 #include "io/lab_case.hpp"
 
+#include "io/binary_archive.hpp"
+
 #include <filesystem>
 
 #include "io/genesis_case.hpp"
@@ -19,6 +21,7 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     TableReader top(root, path, "");
     LabCase c;
     c.path = path;
+    c.text_hash = fnv1a(text.data(), text.size());
     c.title = top.string_or("title", "");
     const toml::table* t = top.table("test");
     if (!t) top.fail("test", nullptr, "is required: a [test] table naming the lab test");
@@ -56,6 +59,8 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     if (const toml::table* out = top.table("output")) {
         TableReader q(*out, path, "output");
         c.vtk = q.boolean_or("vtk", true);
+        c.checkpoint_every_s = q.number_or("checkpoint_every_s", 300.0, Range::non_negative());
+        c.checkpoint_every_steps = static_cast<std::uint64_t>(q.integer_or("checkpoint_every_steps", 0, 0, std::int64_t{1} << 62));
         q.finish();
     }
     const bool has_genesis = top.has("genesis");

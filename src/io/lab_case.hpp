@@ -19,6 +19,9 @@ struct LabCase {
     std::string specimen_file;         ///< a .clb to load (resolved against the case's folder), or empty
     std::optional<GenesisSpec> genesis;  ///< else: the specimen is built (once, then cached) from this
     bool vtk = true;                   ///< ball snapshots at the stages and at the end
+    double checkpoint_every_s = 300.0;  ///< wall time between checkpoints [s]; 0: none (but on a signal)
+    std::uint64_t checkpoint_every_steps = 0;  ///< also every this many steps; 0: not by steps
+    std::uint64_t text_hash = 0;       ///< FNV-1a of the case text (a checkpoint belongs to one case)
 };
 
 /// True when the TOML text is a lab-test case (it has a [test] table).

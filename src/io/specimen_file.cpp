@@ -7,90 +7,16 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "io/binary_archive.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (std::size_t i = 0; i < n; ++i) {
-        h ^= static_cast<unsigned char>(data[i]);
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 namespace {
 
 constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'B'};
-constexpr std::size_t kHeader = 8 + 4 + 4 + 8;  // magic, version, flags, payload size
-
-class Writer {
-public:
-    template <class T>
-    void put(const T& v) {
-        static_assert(std::is_trivially_copyable_v<T>);
-        bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
-    }
-    void put(const Vec3& v) { put(v.x); put(v.y); put(v.z); }
-    void put(const Vec2& v) { put(v.x); put(v.y); }
-    void put_string(const std::string& s) {
-        put(static_cast<std::uint64_t>(s.size()));
-        bytes += s;
-    }
-    template <class T>
-    void put_all(const std::vector<T>& v) {
-        for (const T& x : v) put(x);
-    }
-    std::string bytes;
-};
-
-class Reader {
-public:
-    Reader(const std::string& b, std::size_t start, std::size_t end, const std::string& path)
-        : b_(b), at_(start), end_(end), path_(path) {}
-    template <class T>
-    T get() {
-        static_assert(std::is_trivially_copyable_v<T>);
-        need(sizeof(T));
-        T v;
-        std::memcpy(&v, b_.data() + at_, sizeof v);
-        at_ += sizeof v;
-        return v;
-    }
-    Vec3 vec3() {
-        const double x = get<double>(), y = get<double>(), z = get<double>();
-        return {x, y, z};
-    }
-    std::string string() {
-        const auto n = get<std::uint64_t>();
-        need(n);
-        std::string s = b_.substr(at_, n);
-        at_ += n;
-        return s;
-    }
-    template <class T>
-    void get_all(std::vector<T>& v, std::size_t n) {
-        v.resize(n);
-        for (T& x : v) {
-            if constexpr (std::is_same_v<T, Vec3>) x = vec3();
-            else if constexpr (std::is_same_v<T, Vec2>) x.x = get<double>(), x.y = get<double>();
-            else x = get<T>();
-        }
-    }
-    bool done() const { return at_ == end_; }
-    [[noreturn]] void fail(const std::string& what) const {
-        throw InputError(path_, 0, "", "is not a valid specimen file: " + what);
-    }
-
-private:
-    void need(std::uint64_t n) const {
-        if (n > end_ - at_) fail("its contents end early (truncated or corrupted)");
-    }
-    const std::string& b_;
-    std::size_t at_, end_;
-    const std::string& path_;
-};
+using Writer = BinaryWriter;
+using Reader = BinaryReader;
 
 void put_material(Writer& w, const FlatJointParams& p) {
     w.put(p.effective_modulus_pa); w.put(p.stiffness_ratio); w.put(p.friction);
@@ -183,39 +109,14 @@ std::string specimen_bytes(const Specimen& s) {
     w.put_all(t.element_moment_x); w.put_all(t.element_moment_y);
     w.put_all(t.force); w.put_all(t.moment1); w.put_all(t.moment2);
 
-    std::string file(kMagic, sizeof kMagic);
-    const std::uint32_t version = kSpecimenFormatVersion, flags = 0;
-    const std::uint64_t size = w.bytes.size();
-    file.append(reinterpret_cast<const char*>(&version), 4);
-    file.append(reinterpret_cast<const char*>(&flags), 4);
-    file.append(reinterpret_cast<const char*>(&size), 8);
-    file += w.bytes;
-    const std::uint64_t sum = fnv1a(file.data(), file.size());
-    file.append(reinterpret_cast<const char*>(&sum), 8);
-    return file;
+    return seal(kMagic, kSpecimenFormatVersion, w.bytes);
 }
 
 void write_specimen(const std::string& path, const Specimen& s) { write_file_atomic(path, specimen_bytes(s)); }
 
 Specimen parse_specimen(const std::string& bytes, const std::string& path) {
-    auto fail = [&](const std::string& what) -> void { throw InputError(path, 0, "", "is not a valid specimen file: " + what); };
-    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-        fail("it does not start with the crushlab specimen magic number (not a .clb file, or empty)");
-    std::uint32_t version;
-    std::uint64_t size;
-    std::memcpy(&version, bytes.data() + 8, 4);
-    std::memcpy(&size, bytes.data() + 16, 8);
-    if (version != kSpecimenFormatVersion && version != 1)
-        fail("format version " + std::to_string(version) + " is not supported (this crushlab reads version " +
-             std::to_string(kSpecimenFormatVersion) + "); use the crushlab that wrote it");
-    if (size != bytes.size() - kHeader - 8)
-        fail("its size does not match its header (" + std::to_string(bytes.size()) + " bytes, header says " +
-             std::to_string(size + kHeader + 8) + "): the file is truncated or has bytes added");
-    std::uint64_t stored;
-    std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-    if (stored != fnv1a(bytes.data(), bytes.size() - 8)) fail("its checksum does not match (the file is corrupted)");
-
-    Reader r(bytes, kHeader, bytes.size() - 8, path);
+    std::uint32_t version = 0;
+    Reader r = open_sealed(bytes, kMagic, 1, kSpecimenFormatVersion, path, "is not a valid specimen file", version);
     Specimen s;
     const auto balls = r.get<std::uint64_t>();
     const auto joints = r.get<std::uint64_t>();

@@ -15,7 +15,7 @@ namespace crushlab {
 inline constexpr std::uint32_t kSpecimenFormatVersion = 2;
 
 /// 64-bit FNV-1a hash of bytes (the file checksum and the specimen cache key).
-std::uint64_t fnv1a(const char* data, std::size_t n);
+std::uint64_t fnv1a(const char* data, std::size_t n);  // defined in io/binary_archive.cpp
 
 /// Serialises the specimen (bit-exact doubles) to the file's bytes.
 std::string specimen_bytes(const Specimen& s);

@@ -20,6 +20,9 @@ public:
     /// Adds a snapshot (file name relative to the .pvd) at time t and rewrites the .pvd.
     void add(double time_s, const std::string& file);
     std::size_t size() const { return entries_.size(); }
+    const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+    /// Takes the entries of a checkpoint (the .pvd is rewritten at the next add).
+    void restore(std::vector<std::pair<double, std::string>> entries) { entries_ = std::move(entries); }
 
 private:
     std::string path_;

@@ -1,5 +1,7 @@
 #include "lab/lab_test.hpp"
 
+#include "io/binary_archive.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -351,6 +353,48 @@ std::vector<std::pair<std::string, double>> LabTest::results() const {
         }
     }
     return out;
+}
+
+void LabTest::save_state(BinaryWriter& w) const {
+    w.put(static_cast<std::uint64_t>(rows_.size()));
+    for (const auto& row : rows_) w.put_vector(row);
+    w.put(static_cast<std::uint64_t>(cracks_.size()));
+    for (const LabCrack& c : cracks_) {
+        w.put(c.step); w.put(c.force_n); w.put(c.displacement_m); w.put(c.position_m); w.put(static_cast<std::uint8_t>(c.shear));
+    }
+    w.put(static_cast<std::uint64_t>(tension_)); w.put(static_cast<std::uint64_t>(shear_));
+    w.put(peak_); w.put(rule_);
+    w.put(static_cast<std::uint8_t>(sampled_)); w.put(static_cast<std::uint8_t>(done_));
+    w.put(static_cast<std::uint8_t>(snapshot_.has_value())); w.put_string(snapshot_.value_or(""));
+    std::vector<std::uint8_t> taken(level_taken_.begin(), level_taken_.end());
+    w.put_vector(taken);
+    w.put(drop_travel_m_); w.put(peak_travel_m_); w.put(split_checks_);
+    w.put_string(stop_reason_);
+}
+
+void LabTest::load_state(BinaryReader& r) {
+    rows_.resize(r.get<std::uint64_t>() & 0xffffffffu);
+    for (auto& row : rows_) {
+        r.get_vector(row);
+        if (row.size() != columns_.size()) r.fail("a history sample has " + std::to_string(row.size()) + " values, the test " + std::to_string(columns_.size()));
+    }
+    cracks_.resize(r.get<std::uint64_t>() & 0xffffffffu);
+    for (LabCrack& c : cracks_) {
+        c.step = r.get<std::uint64_t>(); c.force_n = r.get<double>(); c.displacement_m = r.get<double>();
+        c.position_m = r.vec3(); c.shear = r.get<std::uint8_t>() != 0;
+    }
+    tension_ = r.get<std::uint64_t>(); shear_ = r.get<std::uint64_t>();
+    peak_ = r.get<double>(); r.get_into(rule_);
+    sampled_ = r.get<std::uint8_t>() != 0; done_ = r.get<std::uint8_t>() != 0;
+    const bool has_snapshot = r.get<std::uint8_t>() != 0;
+    const std::string label = r.string();
+    snapshot_ = has_snapshot ? std::optional<std::string>(label) : std::nullopt;
+    std::vector<std::uint8_t> taken;
+    r.get_vector(taken);
+    if (taken.size() != level_taken_.size()) r.fail("its load stages differ from the test's");
+    level_taken_.assign(taken.begin(), taken.end());
+    drop_travel_m_ = r.get<double>(); peak_travel_m_ = r.get<double>(); split_checks_ = r.get<std::uint64_t>();
+    stop_reason_ = r.string();
 }
 
 }  // namespace crushlab

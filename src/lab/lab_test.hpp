@@ -70,6 +70,11 @@ public:
     /// One engine step, then the measurements, the crack records and the stop rule.
     void step(Simulation& sim);
     bool done() const { return done_; }
+    /// Writes the test's running state (samples, cracks, peak, snapshots taken, stop rule) for a
+    /// checkpoint; what setup() derives from the specimen is not written.
+    void save_state(BinaryWriter& w) const;
+    /// Restores it into a test set up on the same specimen (throws InputError through the reader).
+    void load_state(BinaryReader& r);
     /// Why it stopped: "post_peak" (UCS, Brazilian), "split" or "split_travel" (ball–plane), "max_travel".
     const std::string& stop_reason() const { return stop_reason_; }
 

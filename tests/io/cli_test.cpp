@@ -215,6 +215,54 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     EXPECT_EQ(peak(slurp(out / "summary.json")), peak(summary));
 }
 
+TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
+    // The 8 mm sphere with a checkpoint every 300 steps: one run straight through; one killed (SIGKILL)
+    // after its first checkpoint and resumed on another thread count; one stopped by SIGINT (exit 130, an
+    // "interrupted" summary) and resumed. Every streamed file and the final ball state are the same bytes.
+    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n"
+                                        "[output]\ncheckpoint_every_steps = 300\n" + kGenesis);
+    const std::string common = "run " + c.string() + " --cache " + (dir_ / "cache").string() + " --out ";
+    const Result straight = crushlab(common + (dir_ / "A").string() + " --threads 1", dir_);
+    ASSERT_EQ(straight.status, 0) << straight.err;
+    EXPECT_FALSE(fs::exists(dir_ / "A" / "checkpoint.clc"));  // removed once the run is complete
+    auto stop_after_first_checkpoint = [&](const std::string& run, const char* sig) {
+        const fs::path out = dir_ / run;
+        const std::string script = "OMP_WAIT_POLICY=PASSIVE " + std::string(CRUSHLAB_EXE) + " " + common + out.string() +
+                                   " --threads 1 --quiet 2>" + (dir_ / (run + ".err")).string() + " & pid=$!; "
+                                   "while [ ! -f " + (out / "checkpoint.clc").string() + " ]; do sleep 0.02; done; "
+                                   "sleep 0.1; kill -" + sig + " $pid; wait $pid; echo $? > " + (dir_ / (run + ".rc")).string();
+        EXPECT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
+        return std::stoi(slurp(dir_ / (run + ".rc")));
+    };
+    EXPECT_EQ(stop_after_first_checkpoint("K", "KILL"), 137);
+    EXPECT_FALSE(fs::exists(dir_ / "K" / "summary.json"));
+    const Result resumed = crushlab(common + (dir_ / "K").string() + " --threads 2 --resume", dir_);
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("resuming from its checkpoint at step"), std::string::npos) << resumed.err;
+
+    EXPECT_EQ(stop_after_first_checkpoint("I", "INT"), 130);
+    const std::string interrupted = slurp(dir_ / "I" / "summary.json");
+    EXPECT_NE(interrupted.find("\"status\": \"interrupted\""), std::string::npos) << interrupted;
+    EXPECT_NE(slurp(dir_ / "I.err").find("--resume"), std::string::npos) << slurp(dir_ / "I.err");
+    const Result resumed_int = crushlab(common + (dir_ / "I").string() + " --threads 1 --resume", dir_);
+    ASSERT_EQ(resumed_int.status, 0) << resumed_int.err;
+    EXPECT_NE(resumed_int.err.find("resuming from its checkpoint at step"), std::string::npos) << resumed_int.err;
+    for (const char* run : {"K", "I"})
+        for (const char* file : {"history.csv", "cracks.csv", "fragments.csv", "vtk/balls_final.vtu"}) {
+            const std::string want = slurp(dir_ / "A" / file);
+            ASSERT_GT(want.size(), 100u) << file;
+            EXPECT_TRUE(slurp(dir_ / run / file) == want) << run << "/" << file << " differs";
+        }
+    EXPECT_NE(slurp(dir_ / "I" / "summary.json").find("\"status\": \"complete\""), std::string::npos);
+    // A checkpoint of another case text is refused (exit 2) with what to do.
+    EXPECT_EQ(stop_after_first_checkpoint("X", "INT"), 130);
+    std::ofstream(c, std::ios::app) << "# edited\n";
+    const Result other = crushlab(common + (dir_ / "X").string() + " --resume", dir_);
+    EXPECT_EQ(other.status, 2);
+    EXPECT_NE(other.err.find("another text"), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
+}
+
 TEST_F(Cli, BenchPrintsJsonOnStdout) {
     const Result r = crushlab("bench --balls 300 --steps 20 --threads 1", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
