@@ -91,6 +91,11 @@ public:
     void get_vector(std::vector<T>& v) {
         get_all(v, get<std::uint64_t>());
     }
+    /// Fails unless n records of at least bytes_each bytes fit in what is left (a corrupt count must not
+    /// make the reader allocate).
+    void expect_count(std::uint64_t n, std::size_t bytes_each, const std::string& what) const {
+        if (n > (end_ - at_) / bytes_each) fail("its " + what + " count (" + std::to_string(n) + ") exceeds what the file holds");
+    }
     bool done() const { return at_ == end_; }
     [[noreturn]] void fail(const std::string& why) const { throw InputError(path_, 0, "", what_ + ": " + why); }
 

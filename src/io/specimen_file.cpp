@@ -122,7 +122,12 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     const auto joints = r.get<std::uint64_t>();
     const auto per_joint = r.get<std::int32_t>();
     s.material = get_material(r);
+    // Counts are checked against the bytes left before anything is allocated for them.
+    if (s.material.rings < 1 || s.material.rings > 64 || s.material.sectors < 1 || s.material.sectors > 64)
+        r.fail("its element layout (rings, sectors) is out of range [1, 64]");
     if (per_joint != s.material.rings * s.material.sectors) r.fail("its element count does not match its layout");
+    r.expect_count(balls, 48, "balls");
+    r.expect_count(joints, 200 + 40 * static_cast<std::size_t>(per_joint), "joints");
     const auto shape = r.get<std::uint32_t>();
     if (shape > 2) r.fail("its vessel shape is unknown");
     s.vessel.shape = static_cast<VesselSpec::Shape>(shape);
