@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
                     std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
                                  e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), o.out_dir.c_str());
                     return 128 + e.signal;
+                } catch (const PhysicsFailure& e) {
+                    std::fprintf(stderr, "\ncrushlab: the run was stopped: %s\n  (summary.json says \"failed\"; history.csv and "
+                                         "cracks.csv hold the run up to here)\n", e.what());
+                    return 3;
                 }
             } else {
                 run_options.progress = !quiet;

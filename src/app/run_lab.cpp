@@ -216,6 +216,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         write_status("failed", e.what());
         throw;
     }
+    if (test.fault()) {
+        // The last good checkpoint (if any) is kept; the streamed files hold the run up to the fault.
+        history.flush();
+        cracks.flush();
+        write_status("failed", *test.fault());
+        throw PhysicsFailure(*test.fault());
+    }
     history.flush();
     cracks.flush();
     // Fragments of the final state; the final snapshot carries each ball's fragment.

@@ -29,6 +29,12 @@ struct RunInterrupted : std::runtime_error {
     std::uint64_t step;
 };
 
+/// Thrown by run_lab when the physics went wrong (LabTest::fault); "failed" summary.json written. The
+/// command line turns it into exit status 3.
+struct PhysicsFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 /// Runs the case; returns the summary (also written to out_dir/summary.json). With ExistingRun::Resume
 /// and a complete summary already there, returns that summary without running.
 nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o);

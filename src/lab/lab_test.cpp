@@ -12,6 +12,12 @@
 namespace crushlab {
 namespace {
 
+// Kinetic energy allowed beyond twice the platen work before a run is stopped as unstable [J]: start-up
+// rounding, far below any specimen's work at failure.
+constexpr double kEnergyToleranceJ = 1e-9;
+constexpr const char* kUnstable = "the time step is too large for the stiffness (lower [simulation] time_step_factor, "
+                                  "or time_step_s), or the closing speed is too high";
+
 // Sample columns, in order; the radial strains are measured by the UCS only (zero otherwise).
 const std::vector<std::string> kColumns = {
     "step", "time_s", "displacement_m", "axial_strain", "force_n", "stress_pa", "force_top_n", "force_bottom_n",
@@ -102,6 +108,18 @@ void LabTest::setup(Simulation& sim) {
     area_m2_ = 0.25 * std::numbers::pi * shape_.diameter_m * shape_.diameter_m;
 
     initial_positions_.assign(b.position.begin(), b.position.end());
+    // The domain: the specimen's box grown by twice its largest size on every side.
+    domain_lo_ = {1e300, 1e300, 1e300};
+    domain_hi_ = domain_lo_ * -1.0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+        for (int a = 0; a < 3; ++a) {
+            domain_lo_[a] = std::min(domain_lo_[a], b.position[i][a] - b.radius[i]);
+            domain_hi_[a] = std::max(domain_hi_[a], b.position[i][a] + b.radius[i]);
+        }
+    const Vec3 size = domain_hi_ - domain_lo_;
+    const double grow = 2.0 * std::max({size.x, size.y, size.z});
+    domain_lo_ -= Vec3{grow, grow, grow};
+    domain_hi_ += Vec3{grow, grow, grow};
     if (spec_.kind == LabTestKind::Ucs) {
         // Three measurement spheres of radius D/4 on the axis at the middle and ±H/8 (inside the middle
         // third), and the lateral-surface balls of the middle third.
@@ -206,8 +224,16 @@ void LabTest::take_sample(Simulation& sim) {
 
 void LabTest::step(Simulation& sim) {
     if (done_) return;
+    const double t0 = sim.time_s();
     sim.step();
+    if (first_time_step_s_ == 0.0) first_time_step_s_ = sim.time_s() - t0;
     snapshot_.reset();
+    check_finite(sim);
+    if (done_) return;
+    // Platen work: the walls push the balls with −force_n.
+    const double dt = sim.time_s() - t0;
+    for (std::size_t w : {top_, bottom_})
+        work_j_ -= dot(sim.walls()[w].force_n, sim.walls()[w].velocity_m_per_s) * dt;
     const auto [force, travel] = current_load(sim);
     for (const CrackEvent& e : sim.step_cracks()) {
         const bool shear = e.mode == CrackMode::Shear;
@@ -222,6 +248,8 @@ void LabTest::step(Simulation& sim) {
     sampled_ = sim.step_count() % spec_.sample_every_steps == 0;
     if (!sampled_) return;
     take_sample(sim);
+    check_physics(sim);
+    if (done_) return;
     if (!rule_.fired() && rule_.update(force, tension_ + shear_ > 0)) drop_travel_m_ = travel;
     if (rule_.fired()) {
         if (spec_.kind != LabTestKind::BallPlane) {
@@ -355,6 +383,68 @@ std::vector<std::pair<std::string, double>> LabTest::results() const {
     return out;
 }
 
+void LabTest::check_finite(const Simulation& sim) {
+    // Every step (a NaN spreads through the contacts within steps): the first ball in store order, so that
+    // it is the ball where the fault began, on any thread count.
+    const BallStore& b = sim.balls();
+    auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        const char* bad = !finite(b.force[i])      ? "force"
+                          : !finite(b.position[i]) ? "position"
+                          : !finite(b.velocity[i]) ? "velocity"
+                          : !finite(b.spin[i])     ? "angular velocity"
+                                                   : nullptr;
+        if (!bad) continue;
+        fault_ = "step " + std::to_string(sim.step_count()) + ": ball " + std::to_string(b.id[i]) + " has a non-finite " +
+                 bad + ". Likely cause: " + kUnstable;
+        done_ = true;
+        stop_reason_ = "fault";
+        return;
+    }
+}
+
+void LabTest::check_physics(Simulation& sim) {
+    const BallStore& b = sim.balls();
+    const std::uint64_t step = sim.step_count();
+    auto stop = [&](const std::string& what, const std::string& cause) {
+        fault_ = "step " + std::to_string(step) + ": " + what + ". Likely cause: " + cause;
+        done_ = true;
+        stop_reason_ = "fault";
+    };
+    const char* unstable = kUnstable;
+    auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        const char* bad = !finite(b.position[i]) ? "position" : !finite(b.velocity[i]) ? "velocity"
+                          : !finite(b.force[i])  ? "force" : !finite(b.spin[i]) ? "angular velocity" : nullptr;
+        if (bad) return stop("ball " + std::to_string(b.id[i]) + " has a non-finite " + bad, unstable);
+    }
+    for (std::size_t i = 0; i < b.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+            if (b.position[i][a] < domain_lo_[a] || b.position[i][a] > domain_hi_[a]) {
+                char where[120];
+                std::snprintf(where, sizeof where, " left the domain at (%.4g, %.4g, %.4g) m", b.position[i].x,
+                              b.position[i].y, b.position[i].z);
+                return stop("ball " + std::to_string(b.id[i]) + where, std::string("it was ejected: ") + unstable);
+            }
+    const double dt = sim.time_step_s();
+    if (first_time_step_s_ > 0.0 && !(dt >= 1e-3 * first_time_step_s_)) {
+        char what[160];
+        std::snprintf(what, sizeof what, "the time step collapsed to %.3g s (the first was %.3g s)", dt, first_time_step_s_);
+        return stop(what, "a contact stiffness grew without bound (a ball pushed deep into another or into a platen)");
+    }
+    // Energy: the kinetic energy can never exceed the work the platens did (the rest is stored or dissipated).
+    const double kinetic = sim.kinetic_energy_j();
+    if (kinetic > 2.0 * std::max(work_j_, 0.0) + kEnergyToleranceJ) {
+        char what[200];
+        std::snprintf(what, sizeof what, "kinetic energy %.3g J exceeds twice the work the platens did (%.3g J): energy was created",
+                      kinetic, work_j_);
+        return stop(what, unstable);
+    }
+    const Vec3 gap = sim.walls()[top_].point_m - sim.walls()[bottom_].point_m;
+    if (dot(gap, axis_) < 0.0)
+        return stop("the top platen passed through the bottom one", "[test] max_travel_fraction is too large");
+}
+
 void LabTest::save_state(BinaryWriter& w) const {
     w.put(static_cast<std::uint64_t>(rows_.size()));
     for (const auto& row : rows_) w.put_vector(row);
@@ -370,6 +460,7 @@ void LabTest::save_state(BinaryWriter& w) const {
     w.put_vector(taken);
     w.put(drop_travel_m_); w.put(peak_travel_m_); w.put(split_checks_);
     w.put_string(stop_reason_);
+    w.put(work_j_); w.put(first_time_step_s_);
 }
 
 void LabTest::load_state(BinaryReader& r) {
@@ -395,6 +486,7 @@ void LabTest::load_state(BinaryReader& r) {
     level_taken_.assign(taken.begin(), taken.end());
     drop_travel_m_ = r.get<double>(); peak_travel_m_ = r.get<double>(); split_checks_ = r.get<std::uint64_t>();
     stop_reason_ = r.string();
+    work_j_ = r.get<double>(); first_time_step_s_ = r.get<double>();
 }
 
 }  // namespace crushlab

@@ -77,6 +77,11 @@ public:
     void load_state(BinaryReader& r);
     /// Why it stopped: "post_peak" (UCS, Brazilian), "split" or "split_travel" (ball–plane), "max_travel".
     const std::string& stop_reason() const { return stop_reason_; }
+    /// Set when the run stopped because the physics went wrong (stop reason "fault"): what happened, at
+    /// which step, to which ball, and the likely cause (docs/reliability.md, guarded physics).
+    const std::optional<std::string>& fault() const { return fault_; }
+    /// Work the platens have done on the specimen so far [J] (Σ −F_wall·v_wall·Δt).
+    double platen_work_j() const { return work_j_; }
 
     /// The columns of a curve sample, and whether the last step took one (then `sample()` is it).
     const std::vector<std::string>& columns() const { return columns_; }
@@ -138,6 +143,13 @@ private:
     double peak_travel_m_ = 0;
     std::uint64_t split_checks_ = 0;  ///< samples since the drop (fragments are counted every 10th)
     std::string stop_reason_;
+    std::optional<std::string> fault_;
+    double work_j_ = 0;              ///< platen work so far [J]
+    Vec3 domain_lo_, domain_hi_;     ///< balls beyond this box have left the domain
+    double first_time_step_s_ = 0;   ///< the first step's Δt (a collapse is measured against it)
+    /// Checks the state for the faults of docs/reliability.md; sets fault_ and stops the test.
+    void check_physics(Simulation& sim);
+    void check_finite(const Simulation& sim);
 };
 
 }  // namespace crushlab

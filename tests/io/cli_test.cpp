@@ -263,6 +263,19 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
     EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
 }
 
+TEST_F(Cli, AnUnstableRunStopsWithExitThreeAndSaysWhy) {
+    // A fixed time step 20 times the critical one: the sphere blows apart at once.
+    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\n[simulation]\ntime_step_s = 2e-6\n" + kGenesis);
+    const Result r = crushlab("run " + c.string() + " --out " + (dir_ / "U").string() + " --threads 1 --cache " +
+                                  (dir_ / "cache").string(), dir_);
+    EXPECT_EQ(r.status, 3) << r.err;
+    EXPECT_NE(r.err.find("step 20: ball "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("time_step_s"), std::string::npos) << r.err;
+    const std::string summary = slurp(dir_ / "U" / "summary.json");
+    EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("Likely cause"), std::string::npos) << summary;
+}
+
 TEST_F(Cli, BenchPrintsJsonOnStdout) {
     const Result r = crushlab("bench --balls 300 --steps 20 --threads 1", dir_);
     ASSERT_EQ(r.status, 0) << r.err;

@@ -69,6 +69,50 @@ TEST(LabTest, SmallUcsCylinderPeaksAndStopsPastThePeak) {
     EXPECT_GT(sim.joint_counts().cracks_tension + sim.joint_counts().cracks_shear, 0u);
     // The platens closed at the default speed, each at half of it: separation change = speed × time.
     EXPECT_NEAR(last[2], default_closing_speed(LabTestKind::Ucs) * sim.time_s(), 1e-12);
+    EXPECT_FALSE(test.fault());
+}
+
+TEST(LabTest, PlatenWorkBoundsTheEnergyTheSpecimenHoldsBeforeItCracks) {
+    // Energy balance while every element is bonded: the platens' work is what the specimen holds (kinetic
+    // and elastic, both exact then) plus what local damping took, so never less than the first two.
+    set_thread_count(1);
+    const Specimen s = small_cylinder(0.008, 0.016);
+    Simulation sim = loaded(s);
+    LabTestSpec spec;
+    spec.kind = LabTestKind::Ucs;
+    LabTest test(spec, s.vessel);
+    test.setup(sim);
+    int checked = 0;
+    while (!test.done() && sim.joint_counts().cracks_tension + sim.joint_counts().cracks_shear == 0) {
+        test.step(sim);
+        if (sim.step_count() % 100 != 0) continue;
+        const double held = sim.kinetic_energy_j() + sim.elastic_energy_j();  // elastic: contacts and joints
+        EXPECT_GE(test.platen_work_j(), held) << "step " << sim.step_count();
+        EXPECT_GT(held, 0.2 * test.platen_work_j()) << "step " << sim.step_count();  // damping takes some, not all
+        ++checked;
+    }
+    EXPECT_GT(checked, 10);
+}
+
+TEST(LabTest, ANonFiniteForceStopsTheRunNamingTheBall) {
+    set_thread_count(1);
+    const Specimen s = small_cylinder(0.008, 0.016);
+    Simulation sim = loaded(s);
+    LabTestSpec spec;
+    spec.kind = LabTestKind::Ucs;
+    LabTest test(spec, s.vessel);
+    test.setup(sim);
+    for (int k = 0; k < 205; ++k) test.step(sim);
+    ASSERT_FALSE(test.done());
+    const std::size_t victim = sim.balls().size() / 2;
+    sim.balls().applied_force[victim] = {std::nan(""), 0.0, 0.0};
+    for (int guard = 0; !test.done() && guard < 1000; ++guard) test.step(sim);
+    ASSERT_TRUE(test.fault());
+    EXPECT_EQ(test.stop_reason(), "fault");
+    const std::string& why = *test.fault();
+    EXPECT_NE(why.find("ball " + std::to_string(sim.balls().id[victim]) + " has a non-finite"), std::string::npos) << why;
+    EXPECT_NE(why.find("time step"), std::string::npos) << why;
+    EXPECT_EQ(why.rfind("step 206: ball", 0), 0u) << why;  // found in the step after the injection
 }
 
 TEST(LabTest, SmallBrazilianDiskCracksAlongTheLoadedDiameter) {
