@@ -1,7 +1,10 @@
 #include "io/genesis_case.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "io/case_file.hpp"
@@ -64,6 +67,22 @@ std::vector<std::array<double, 4>> read_ball_list(const std::string& path) {
     return balls;
 }
 
+double estimated_ball_count(const VesselSpec& v, double d_min, double d_max) {
+    // Solid fraction about 0.64; mean ball volume of diameters uniform by number in [d_min, d_max].
+    const double mean_d3 = d_max > d_min ? (std::pow(d_max, 4) - std::pow(d_min, 4)) / (4.0 * (d_max - d_min)) : std::pow(d_min, 3);
+    return 0.64 * v.volume_m3() / (std::numbers::pi / 6.0 * mean_d3);
+}
+
+std::uint64_t available_memory_bytes() {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    std::uint64_t kb = 0;
+    std::string unit;
+    while (in >> key >> kb >> unit)
+        if (key == "MemAvailable:") return kb * 1024;
+    return 0;  // unknown: no check
+}
+
 GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::string& import_path) {
     GenesisSpec s;
     const toml::table* g = top.table("genesis");
@@ -76,6 +95,18 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
         r.fail("ball_diameter_max_m", r.node("ball_diameter_max_m"), "must be >= ball_diameter_min_m");
     if (s.vessel.smallest_dimension_m() < 4.0 * s.ball_diameter_max_m)
         r.fail("vessel", r.node("vessel"), "is smaller than four of the largest balls across: enlarge it or use smaller balls");
+    // Refuse a specimen this machine cannot hold, before any work: genesis needs about kGenesisBytesPerBall.
+    {
+        const double balls = estimated_ball_count(s.vessel, s.ball_diameter_min_m, s.ball_diameter_max_m);
+        const double need = balls * kGenesisBytesPerBall, have = static_cast<double>(available_memory_bytes());
+        if (have > 0.0 && need > have) {
+            char what[240];
+            std::snprintf(what, sizeof what,
+                          "makes about %.3g balls, which need about %.3g GB, more than the %.3g GB of memory available: "
+                          "use a smaller vessel or larger balls", balls, need * 1e-9, have * 1e-9);
+            r.fail("vessel", r.node("vessel"), what);
+        }
+    }
     s.bulk_density_kg_per_m3 = r.number("bulk_density_kg_per_m3", Range::positive());
     s.cloud_porosity = r.number_or("cloud_porosity", 0.35, {0.2, 0.9, false, false});
     s.material_pressure_pa = r.number_or("material_pressure_pa", 1e5, Range::positive());

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -274,6 +276,45 @@ TEST_F(Cli, AnUnstableRunStopsWithExitThreeAndSaysWhy) {
     const std::string summary = slurp(dir_ / "U" / "summary.json");
     EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos) << summary;
     EXPECT_NE(summary.find("Likely cause"), std::string::npos) << summary;
+}
+
+TEST_F(Cli, HostileInputsAreRefusedWithExitTwoNamingTheKeyAndWriteNothing) {
+    // Each edit of a valid genesis case, and what the refusal must name (docs/reliability.md lists them).
+    auto edit = [](std::string text, const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+    const std::string g = kGenesis;
+    const std::vector<std::tuple<const char*, std::string, const char*>> cases = {
+        {"unknown key", edit(g, "seed = 3", "seed = 3\nsead = 4"), "genesis.sead"},
+        {"wrong type", edit(g, "seed = 3", "seed = \"three\""), "genesis.seed"},
+        {"negative diameter", edit(g, "ball_diameter_min_m = 1.0e-3", "ball_diameter_min_m = -1.0e-3"), "genesis.ball_diameter_min_m"},
+        {"d_min > d_max", edit(g, "ball_diameter_min_m = 1.0e-3", "ball_diameter_min_m = 2.0e-3"), "genesis.ball_diameter_max_m"},
+        {"zero modulus", edit(g, "effective_modulus_pa = 8.0e9", "effective_modulus_pa = 0.0"), "flat_joint.effective_modulus_pa"},
+        {"negative density", edit(g, "bulk_density_kg_per_m3 = 2650.0", "bulk_density_kg_per_m3 = -5.0"), "genesis.bulk_density_kg_per_m3"},
+        {"negative strength", edit(g, "bond_tensile_strength_pa = 4.0e6", "bond_tensile_strength_pa = -1.0"), "flat_joint.bond_tensile_strength_pa"},
+        {"friction angle 90", edit(g, "bond_friction_angle_deg = 30.0", "bond_friction_angle_deg = 90.0"), "flat_joint.bond_friction_angle_deg"},
+        {"fraction above 1", g + "bonded_fraction = 1.5\n", "flat_joint.bonded_fraction"},
+        {"fractions above 1", g + "bonded_fraction = 0.7\ngapped_fraction = 0.5\n", "flat_joint.gapped_fraction"},
+        {"empty vessel", edit(g, "diameter_m = 0.008", "diameter_m = 0.0"), "genesis.diameter_m"},
+        {"beyond memory", edit(g, "diameter_m = 0.008", "diameter_m = 5.0"), "memory available"},
+        {"not TOML", edit(g, "seed = 3", "seed = = 3"), "not valid TOML"},
+    };
+    for (const auto& [what, text, expected] : cases) {
+        const fs::path c = write("hostile.toml", text);
+        const fs::path out = dir_ / "out";
+        const Result r = crushlab("genesis " + c.string() + " --out " + (out / "s.clb").string(), dir_);
+        EXPECT_EQ(r.status, 2) << what << ": " << r.err;
+        EXPECT_NE(r.err.find(expected), std::string::npos) << what << ": " << r.err;
+        EXPECT_NE(r.err.find("hostile.toml"), std::string::npos) << what << ": " << r.err;
+        EXPECT_FALSE(fs::exists(out)) << what << ": something was written";
+    }
+    // The same refusal in a lab-test case, before any run directory is made.
+    const fs::path lab = write("lab.toml", "[test]\nkind = \"ball_plane\"\n" + edit(g, "diameter_m = 0.008", "diameter_m = 5.0"));
+    const Result r = crushlab("run " + lab.string() + " --out " + (dir_ / "run").string(), dir_);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
 TEST_F(Cli, BenchPrintsJsonOnStdout) {
