@@ -6,7 +6,10 @@
 Writes RUN_DIR/plots/curve.png (ball-plane and Brazilian: force against displacement; UCS: axial
 stress against axial and radial strain) with the peak and the fitted stiffness or modulus lines, and
 RUN_DIR/plots/cracks.png (tension and shear cracks against displacement, with the load on a second
-axis). Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
+axis) and RUN_DIR/plots/sections.png: the cross-section through the loading axis (a slab three mean
+ball radii thick) at each load stage the run reached and after failure, the balls of the latest snapshot
+(snapshots/*.csv) and the cracks so far (cracks.csv) in two colours, tension and shear; after failure the
+balls are coloured by fragment. Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
 lacks its inputs."""
 import csv
 import json
@@ -108,6 +111,70 @@ def cracks(run, h, s):
     plt.close(fig)
 
 
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return rows
+
+
+def sections(run, s):
+    """The paper's Figures 14 and 16: cracks in a slab through the loading axis, stage by stage."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    snaps = [x for x in s.get("outputs", {}).get("snapshots", []) if "csv" in x]
+    if not snaps or not os.path.isfile(os.path.join(run, "cracks.csv")):
+        return False
+    balls = {x["label"]: read_csv(os.path.join(run, x["csv"])) for x in snaps
+             if os.path.isfile(os.path.join(run, x["csv"]))}
+    cracks = read_csv(os.path.join(run, "cracks.csv"))
+    # In-plane axes (a, b) and the slab's normal: the disk's face for the Brazilian test, else x-z.
+    a, b, n = ("x_m", "y_m", "z_m") if s["test"] == "brazilian" else ("x_m", "z_m", "y_m")
+    first = balls[snaps[0]["label"]]
+    radius = sum(float(r["radius_m"]) for r in first) / len(first)
+    centre = sum(float(r[n]) for r in first) / len(first)
+    half = 1.5 * radius
+    stages = [st for st in s.get("stages", []) if st["reached"]]
+    final = snaps[-1]
+    panels = [(st["label"], st["step"], st["force_n"]) for st in stages] + [("after failure", final["step"], final["force_n"])]
+    cols = min(3, len(panels))
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.2 * rows + 0.4), dpi=110, squeeze=False)
+    palette = ["#4c72b0", "#dd8452", "#55a868", "#8172b3", "#937860", "#da8bc3", "#8c8c8c", "#ccb974"]
+    for ax, (label, step, force) in zip(axes.flat, panels):
+        snap = [x for x in snaps if x["step"] <= step][-1]
+        circles, colours = [], []
+        for r in balls[snap["label"]]:
+            d = float(r[n]) - centre
+            rr = float(r["radius_m"])
+            if abs(d) >= rr or abs(d) > half + rr:
+                continue
+            circles.append(Circle((1e3 * float(r[a]), 1e3 * float(r[b])), 1e3 * (rr * rr - d * d) ** 0.5))
+            frag = int(r.get("fragment", -1) or -1) if label == "after failure" else -1
+            colours.append(palette[frag % len(palette)] if 0 <= frag < 8 else "#d9d9d9")
+        ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors="white", linewidths=0.2))
+        for mode, colour in (("tension", "#d62728"), ("shear", "#1f77b4")):
+            pts = [(1e3 * float(c[a]), 1e3 * float(c[b])) for c in cracks
+                   if c["mode"] == mode and int(c["step"]) <= step and abs(float(c[n]) - centre) <= half]
+            if pts:
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", ms=2.5, color=colour,
+                        label="%s (%d in slab)" % (mode, len(pts)))
+        ax.set_aspect("equal")
+        ax.autoscale_view()
+        ax.set_xlabel(a[0] + " (mm)")
+        ax.set_ylabel(b[0] + " (mm)")
+        ax.set_title("%s: %.3g kN" % (label.replace("_", " "), 1e-3 * force), fontsize=9)
+        ax.legend(loc="lower right", fontsize=7, markerscale=3)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    fig.suptitle("%s: cracks in a %.1f mm slab through the loading axis (red tension, blue shear)"
+                 % (s["test"], 2e3 * half), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "plots", "sections.png"))
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__, file=sys.stderr)
@@ -117,7 +184,8 @@ def main():
         os.makedirs(os.path.join(run, "plots"), exist_ok=True)
         curve(run, h, s)
         cracks(run, h, s)
-        print("wrote %s/plots/curve.png and cracks.png" % run, file=sys.stderr)
+        extra = ", sections.png" if sections(run, s) else ""
+        print("wrote %s/plots/curve.png, cracks.png%s" % (run, extra), file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -157,7 +157,8 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
         r += "\n## Plots\n";
         for (const char* name : kTests)
             r += std::string("\n### ") + name + "\n\n![" + name + ": load curve](" + name + "/plots/curve.png)\n![" + name +
-                 ": cracks](" + name + "/plots/cracks.png)\n";
+                 ": cracks](" + name + "/plots/cracks.png)\n![" + name + ": cross-sections with the cracks by load stage](" +
+                 name + "/plots/sections.png)\n";
     }
     r += "\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
          "history.csv, cracks.csv, vtk/); the cases that ran: `cases/`.\n";

@@ -138,16 +138,22 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
     }
     fs::create_directories(dir / "vtk");
+    fs::create_directories(dir / "snapshots");
     CsvWriter history((dir / "history.csv").string(), test.columns(), resuming ? &history_at : nullptr);
     CrackLogWriter cracks((dir / "cracks.csv").string(), resuming ? &cracks_at : nullptr);
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     pvd.restore(series);
+    // A snapshot: the balls as VTK for ParaView and as CSV for the plotting tools (the cross-sections).
     auto snapshot = [&](const std::string& label, const std::vector<std::int32_t>* fragment = nullptr) {
         if (!c.vtk) return;
         const std::string name = "balls_" + label + ".vtu";
         write_balls_vtu((dir / "vtk" / name).string(), sim.balls(), fragment);
+        write_balls_csv((dir / "snapshots" / ("balls_" + label + ".csv")).string(), sim.balls(), fragment);
         pvd.add(sim.time_s(), name);
-        snapshots.push_back({{"label", label}, {"file", "vtk/" + name}, {"step", sim.step_count()}});
+        const auto [force, travel] = test.current_load(sim);
+        snapshots.push_back({{"label", label}, {"file", "vtk/" + name}, {"csv", "snapshots/balls_" + label + ".csv"},
+                             {"step", sim.step_count()}, {"force_n", force}, {"displacement_m", travel},
+                             {"cracks", {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}}}});
     };
 
     const char* name = lab_test_name(c.test.kind);

@@ -4,7 +4,36 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/run_directory.hpp"
+#include "model/ball_store.hpp"
+
 namespace crushlab {
+
+namespace {
+
+void append_number(std::string& line, double v) {
+    char buf[32];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that reads back the same
+    line.append(buf, res.ptr);
+}
+
+}  // namespace
+
+void write_balls_csv(const std::string& path, const BallStore& b, const std::vector<std::int32_t>* fragment) {
+    std::string text = "id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s";
+    text += fragment ? ",fragment\n" : "\n";
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        text += std::to_string(b.id[i]);
+        for (double v : {b.position[i].x, b.position[i].y, b.position[i].z, b.radius[i], b.velocity[i].x,
+                         b.velocity[i].y, b.velocity[i].z}) {
+            text += ',';
+            append_number(text, v);
+        }
+        if (fragment) text += ',' + std::to_string((*fragment)[i]);
+        text += '\n';
+    }
+    write_file_atomic(path, text);
+}
 
 void cut_stream_back(const std::string& path, const StreamPosition& at) {
     std::error_code ec;
@@ -36,12 +65,9 @@ StreamPosition CsvWriter::position() {
 void CsvWriter::row(const std::vector<double>& values) {
     if (values.size() != columns_) throw std::logic_error("CSV row has the wrong number of values");
     std::string line;
-    char buf[32];
     for (std::size_t c = 0; c < values.size(); ++c) {
         if (c) line += ',';
-        // Shortest representation that reads back to the same double.
-        const auto res = std::to_chars(buf, buf + sizeof buf, values[c]);
-        line.append(buf, res.ptr);
+        append_number(line, values[c]);
     }
     line += '\n';
     out_ << line;

@@ -16,6 +16,13 @@ struct StreamPosition {
 /// std::runtime_error when the file is shorter or cannot be cut.
 void cut_stream_back(const std::string& path, const StreamPosition& at);
 
+class BallStore;
+
+/// Writes a table of the balls (rename-atomic): id, x_m, y_m, z_m, radius_m, velocity components
+/// vx/vy/vz_m_per_s, and with fragment a fragment column (-1: none). For the plotting tools, which read
+/// CSV and JSON only.
+void write_balls_csv(const std::string& path, const BallStore& balls, const std::vector<std::int32_t>* fragment = nullptr);
+
 class CsvWriter {
 public:
     /// Opens path for writing and writes the header (column names carry their units). With resume, the

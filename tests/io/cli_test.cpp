@@ -185,7 +185,10 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     const std::string plot = "/usr/bin/python3 " + std::string(CRUSHLAB_SOURCE_DIR) + "/tools/plot_lab.py ";
     const std::string plot_err = (dir_ / "plot.txt").string();
     ASSERT_EQ(std::system((plot + out.string() + " 2>" + plot_err).c_str()), 0) << slurp(plot_err);
-    for (const char* png : {"curve.png", "cracks.png"}) {
+    // The cross-sections: the three peak-fraction stages and the state after failure (the paper's force
+    // levels are above this small sphere's peak), three panels of 4.2 in a row: 1386 × 968 pixels.
+    for (const auto& [png, width, height] : {std::tuple{"curve.png", 770u, 495u}, std::tuple{"cracks.png", 770u, 495u},
+                                             std::tuple{"sections.png", 1386u, 968u}}) {
         const std::string bytes = slurp(out / "plots" / png);
         ASSERT_GT(bytes.size(), 24u) << png;
         EXPECT_EQ(bytes.substr(1, 3), "PNG");
@@ -193,9 +196,12 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
             return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
                    (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
         };
-        EXPECT_EQ(be32(16), 770u) << png;
-        EXPECT_EQ(be32(20), 495u) << png;
+        EXPECT_EQ(be32(16), width) << png;
+        EXPECT_EQ(be32(20), height) << png;
     }
+    // The snapshot tables the sections are drawn from: one row per ball, the final one with fragments.
+    const std::string final_csv = slurp(out / "snapshots" / "balls_final.csv");
+    EXPECT_EQ(final_csv.rfind("id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,fragment\n", 0), 0u);
     fs::create_directories(dir_ / "empty");
     const int bad = std::system((plot + (dir_ / "empty").string() + " 2>" + plot_err).c_str());
     EXPECT_EQ(WIFEXITED(bad) ? WEXITSTATUS(bad) : -1, 2);
