@@ -40,6 +40,23 @@ Simulation loaded(const Specimen& s) {
     return sim;
 }
 
+LabTestSpec ucs_spec() {
+    LabTestSpec spec;
+    spec.kind = LabTestKind::Ucs;
+    return spec;
+}
+
+/// A UCS test set up on the small cylinder, for stepping by hand.
+struct SmallUcs {
+    Specimen specimen = small_cylinder(0.008, 0.016);
+    Simulation sim = loaded(specimen);
+    LabTest test{ucs_spec(), specimen.vessel};
+    SmallUcs() {
+        set_thread_count(1);
+        test.setup(sim);
+    }
+};
+
 TEST(LabTest, SmallUcsCylinderPeaksAndStopsPastThePeak) {
     set_thread_count(2);
     const Specimen s = small_cylinder(0.008, 0.016);
@@ -75,13 +92,9 @@ TEST(LabTest, SmallUcsCylinderPeaksAndStopsPastThePeak) {
 TEST(LabTest, PlatenWorkBoundsTheEnergyTheSpecimenHoldsBeforeItCracks) {
     // Energy balance while every element is bonded: the platens' work is what the specimen holds (kinetic
     // and elastic, both exact then) plus what local damping took, so never less than the first two.
-    set_thread_count(1);
-    const Specimen s = small_cylinder(0.008, 0.016);
-    Simulation sim = loaded(s);
-    LabTestSpec spec;
-    spec.kind = LabTestKind::Ucs;
-    LabTest test(spec, s.vessel);
-    test.setup(sim);
+    SmallUcs u;
+    Simulation& sim = u.sim;
+    LabTest& test = u.test;
     int checked = 0;
     while (!test.done() && sim.joint_counts().cracks_tension + sim.joint_counts().cracks_shear == 0) {
         test.step(sim);
@@ -95,13 +108,9 @@ TEST(LabTest, PlatenWorkBoundsTheEnergyTheSpecimenHoldsBeforeItCracks) {
 }
 
 TEST(LabTest, ANonFiniteForceStopsTheRunNamingTheBall) {
-    set_thread_count(1);
-    const Specimen s = small_cylinder(0.008, 0.016);
-    Simulation sim = loaded(s);
-    LabTestSpec spec;
-    spec.kind = LabTestKind::Ucs;
-    LabTest test(spec, s.vessel);
-    test.setup(sim);
+    SmallUcs u;
+    Simulation& sim = u.sim;
+    LabTest& test = u.test;
     for (int k = 0; k < 205; ++k) test.step(sim);
     ASSERT_FALSE(test.done());
     const std::size_t victim = sim.balls().size() / 2;
