@@ -10,6 +10,7 @@
 
 #include "contact/flat_joint.hpp"
 #include "core/rng.hpp"
+#include "support/paper_material.hpp"
 
 namespace crushlab {
 namespace {
@@ -106,14 +107,10 @@ Vec3 random_unit(Rng& rng) {
 }
 
 TEST(FlatJointKernel, MatchesTheGlobalVectorReferenceThroughBreakageAndSlip) {
-    FlatJointParams p;
-    p.effective_modulus_pa = 8e9;
-    p.stiffness_ratio = 3.0;
-    p.friction = 0.577;
-    p.rings = 2;
-    p.sectors = 3;
-    p.installation_gap_m = 2e-4;
-    const double sigma_c = 4e6, cohesion = 23e6, tan_phi = std::tan(30.0 * std::numbers::pi / 180.0);
+    FlatJointParams p = test::paper_flat_joint();
+    p.rings = 2;  // two rings of three sectors: inner and outer elements
+    const double sigma_c = p.bond_tensile_strength_pa, cohesion = p.bond_cohesion_pa;
+    const double tan_phi = std::tan(p.bond_friction_angle_deg * std::numbers::pi / 180.0);
     Rng rng(7);
     int tension = 0, shear = 0, slipping = 0;
     for (int joint = 0; joint < 40; ++joint) {
