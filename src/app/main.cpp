@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/bench.hpp"
+#include "app/calibrate.hpp"
 #include "app/genesis_command.hpp"
 #include "app/paper.hpp"
 #include "app/run_case.hpp"
@@ -87,6 +88,39 @@ int main(int argc, char** argv) {
     info->add_option("file", info_path, "Specimen file (.clb)")->required();
     info->add_flag("--json", info_json, "The report as JSON on stdout");
 
+    CalibrateOptions calibrate_options;
+    bool calibrate_force = false, calibrate_resume = false;
+    CLI::App* calibrate = app.add_subcommand("calibrate", "Run an orthogonal design of UCS and Brazilian tests, then its ANOVA");
+    calibrate->add_option("file", calibrate_options.file, "Calibration file (TOML)")->required();
+    calibrate->add_option("--out", calibrate_options.out_dir, "Output folder (runs.csv, anova, plots, the runs)")->required();
+    calibrate->add_option("--jobs", calibrate_options.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+    CLI::Option* calibrate_force_option = calibrate->add_flag("--force", calibrate_force, "Replace the output folder");
+    calibrate->add_flag("--resume", calibrate_resume, "Continue: finished runs are kept, interrupted ones resume")
+        ->excludes(calibrate_force_option);
+    calibrate->add_flag("--retry-failed", calibrate_options.retry_failed, "With --resume: run the failed runs again");
+    calibrate->add_option("--cache", calibrate_options.cache_dir, "Specimen cache folder");
+    calibrate->add_flag("--quiet", quiet, "No progress lines");
+
+    std::string anova_runs, anova_out;
+    double anova_alpha = 0.05;
+    CLI::App* anova = app.add_subcommand("anova", "The multifactor ANOVA of a table of runs (runs.csv)");
+    anova->add_option("runs", anova_runs, "Table of runs (CSV: run, seed, status, <key>, <key>_level, responses)")->required();
+    anova->add_option("--out", anova_out, "Output folder")->required();
+    anova->add_option("--alpha", anova_alpha, "Significance level (default 0.05)")->check(CLI::Range(1e-9, 0.5));
+    anova->add_flag("--quiet", quiet, "No progress lines");
+
+    FitOptions fit_options;
+    bool fit_force = false, fit_resume = false;
+    CLI::App* fit = app.add_subcommand("fit", "Fit the micro-parameters of a calibration file to its targets");
+    fit->add_option("file", fit_options.file, "Calibration file (TOML): factors (what to fit), targets, [fit]")->required();
+    fit->add_option("--out", fit_options.out_dir, "Output folder (fit.csv, fit.json, the runs)")->required();
+    fit->add_option("--design", fit_options.design_dir, "A calibrate output folder to start from (its runs.csv)")->check(CLI::ExistingDirectory);
+    fit->add_option("--jobs", fit_options.jobs, "Parallel runs (default: one per core)")->check(CLI::NonNegativeNumber);
+    CLI::Option* fit_force_option = fit->add_flag("--force", fit_force, "Replace the output folder");
+    fit->add_flag("--resume", fit_resume, "Continue: finished runs are replayed from their summaries")->excludes(fit_force_option);
+    fit->add_option("--cache", fit_options.cache_dir, "Specimen cache folder");
+    fit->add_flag("--quiet", quiet, "No progress lines");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -129,6 +163,26 @@ int main(int argc, char** argv) {
                 run_options.existing = policy(force, resume);
                 run_case(parse_case(text, case_path), run_options);
             }
+        } else if (*calibrate || *fit) {
+            try {
+                if (*calibrate) {
+                    calibrate_options.progress = !quiet;
+                    calibrate_options.existing = policy(calibrate_force, calibrate_resume);
+                    return calibrate_command(calibrate_options) == 0 ? 0 : 1;
+                }
+                fit_options.progress = !quiet;
+                fit_options.existing = policy(fit_force, fit_resume);
+                return fit_command(fit_options);
+            } catch (const RunInterrupted& e) {
+                const std::string& file = *calibrate ? calibrate_options.file : fit_options.file;
+                const std::string& out = *calibrate ? calibrate_options.out_dir : fit_options.out_dir;
+                std::fprintf(stderr, "\ncrushlab: interrupted by %s; finished runs are kept and running ones checkpointed. "
+                                     "Resume with:\n  crushlab %s %s --out %s --resume\n",
+                             e.signal == SIGINT ? "SIGINT" : "SIGTERM", *calibrate ? "calibrate" : "fit", file.c_str(), out.c_str());
+                return 128 + e.signal;
+            }
+        } else if (*anova) {
+            anova_command(anova_runs, anova_out, anova_alpha, !quiet);
         } else if (*paper) {
             paper_options.progress = !quiet;
             paper_options.existing = policy(paper_force, paper_resume);

@@ -95,7 +95,29 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     set_thread_count(o.threads);
     std::string source;
-    const Specimen specimen = lab_specimen(c, o.cache_dir, o.progress, source);
+    Specimen specimen = lab_specimen(c, o.cache_dir, o.progress, source);
+    nlohmann::json material_override;
+    if (c.material.any()) {
+        // The case's [flat_joint] replaces the stored material; the packing and the joints stay (and say so).
+        const FlatJointParams to = c.material.applied_to(specimen.material);
+        reassign_joint_material(specimen.joints, specimen.material, to);
+        const std::pair<const char*, double FlatJointParams::*> fields[] = {
+            {"effective_modulus_pa", &FlatJointParams::effective_modulus_pa}, {"stiffness_ratio", &FlatJointParams::stiffness_ratio},
+            {"friction", &FlatJointParams::friction}, {"bond_tensile_strength_pa", &FlatJointParams::bond_tensile_strength_pa},
+            {"bond_cohesion_pa", &FlatJointParams::bond_cohesion_pa}, {"bond_friction_angle_deg", &FlatJointParams::bond_friction_angle_deg}};
+        std::string said;
+        for (const auto& [key, field] : fields) {
+            if (specimen.material.*field == to.*field) continue;
+            material_override[key] = {{"stored", specimen.material.*field}, {"used", to.*field}};
+            char b[160];
+            std::snprintf(b, sizeof b, "%s%s %.6g -> %.6g", said.empty() ? "" : ", ", key, specimen.material.*field, to.*field);
+            said += b;
+        }
+        if (o.progress)
+            std::fprintf(stderr, "the case's [flat_joint] overrides the specimen's stored material%s%s (the linear contacts "
+                                 "follow the new E*, kappa*, mu)\n", said.empty() ? " (same values)" : ": ", said.c_str());
+        specimen.material = to;
+    }
 
     SimulationSettings settings = c.settings;
     settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
@@ -283,6 +305,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                      {"seed", specimen.report.seed},
                      {"diameter_m", specimen.vessel.diameter_m},
                      {"height_m", specimen.vessel.height_m}};
+    if (!material_override.is_null()) j["specimen"]["material_override"] = material_override;
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
                     {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};

@@ -185,4 +185,25 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
     return result;
 }
 
+void reassign_joint_material(JointTable& t, const FlatJointParams& from, const FlatJointParams& to) {
+    const double normal = to.effective_modulus_pa / from.effective_modulus_pa;
+    const double shear = normal * from.stiffness_ratio / to.stiffness_ratio;
+    const auto scale = [](double mean_from, double mean_to) { return mean_from > 0.0 ? mean_to / mean_from : 0.0; };
+    const double sigma = scale(from.bond_tensile_strength_pa, to.bond_tensile_strength_pa);
+    const double cohesion = scale(from.bond_cohesion_pa, to.bond_cohesion_pa);
+    const double tan_phi = std::tan(to.bond_friction_angle_deg * std::numbers::pi / 180.0);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        t.normal_stiffness[k] *= normal;
+        t.tensile_strength_pa[k] = from.bond_tensile_strength_pa > 0.0 ? t.tensile_strength_pa[k] * sigma : to.bond_tensile_strength_pa;
+        t.cohesion_pa[k] = from.bond_cohesion_pa > 0.0 ? t.cohesion_pa[k] * cohesion : to.bond_cohesion_pa;
+        t.tan_friction_angle[k] = tan_phi;
+    }
+    for (std::size_t e = 0; e < t.element_normal_n.size(); ++e) {
+        t.element_normal_n[e] *= normal;
+        t.element_moment_x[e] *= normal;
+        t.element_moment_y[e] *= normal;
+        t.element_shear_n[e] = t.element_shear_n[e] * shear;
+    }
+}
+
 }  // namespace crushlab

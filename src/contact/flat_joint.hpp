@@ -101,6 +101,12 @@ struct JointTable {
              const Vec3& n, double sigma_c, double cohesion, double tan_phi);
 };
 
+/// Gives a table built with material `from` the material `to` (docs/calibration.md §3): k_n and the
+/// stored element forces and moments scale with E*, the shear forces with k_s = k_n/κ*, so that every
+/// element keeps its displacement; strengths scale with their means (exactly the new mean when the
+/// spread is zero); tan φ is set. Friction is not stored per joint (it is the simulation's parameter).
+void reassign_joint_material(JointTable& t, const FlatJointParams& from, const FlatJointParams& to);
+
 /// Applies per_joint to every per-joint array and per_element to every per-element array of a table
 /// (JointTable or const JointTable), in a fixed order: reserving, counting bytes, checkpoints.
 template <class Table, class PerJoint, class PerElement>

@@ -66,9 +66,32 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     const bool has_genesis = top.has("genesis");
     std::string import;
     if (!specimen.empty()) {
-        if (has_genesis || top.has("flat_joint"))
-            top.fail(has_genesis ? "genesis" : "flat_joint", top.node(has_genesis ? "genesis" : "flat_joint"),
-                     "cannot be given with test.specimen_file: the specimen file holds its material");
+        if (has_genesis)
+            top.fail("genesis", top.node("genesis"), "cannot be given with test.specimen_file: the specimen file is the packing");
+        if (const toml::table* fj = top.table("flat_joint")) {
+            // Only the material: the joint geometry (λ, rings, sectors, g_i, fractions, gaps) is the specimen's.
+            TableReader m(*fj, path, "flat_joint");
+            MaterialOverride& o = c.material;
+            const auto get = [&](const char* key, Range range) -> std::optional<double> {
+                if (!m.has(key)) return std::nullopt;
+                return m.number(key, range);
+            };
+            o.effective_modulus_pa = get("effective_modulus_pa", Range::positive());
+            o.stiffness_ratio = get("stiffness_ratio", Range::positive());
+            o.friction = get("friction", Range::non_negative());
+            o.bond_tensile_strength_pa = get("bond_tensile_strength_pa", Range::non_negative());
+            o.bond_cohesion_pa = get("bond_cohesion_pa", Range::non_negative());
+            o.bond_friction_angle_deg = get("bond_friction_angle_deg", Range::half_open(0.0, 90.0));
+            for (auto&& [k, v] : *fj)
+                if (!m.has(std::string(k.str())) || !(k.str() == "effective_modulus_pa" || k.str() == "stiffness_ratio" ||
+                                                       k.str() == "friction" || k.str() == "bond_tensile_strength_pa" ||
+                                                       k.str() == "bond_cohesion_pa" || k.str() == "bond_friction_angle_deg"))
+                    throw InputError(path, static_cast<int>(v.source().begin.line), "flat_joint." + std::string(k.str()),
+                                     "cannot be given with test.specimen_file: beside a specimen file, [flat_joint] may "
+                                     "only override the material (effective_modulus_pa, stiffness_ratio, friction, "
+                                     "bond_tensile_strength_pa, bond_cohesion_pa, bond_friction_angle_deg); the joint "
+                                     "geometry is the specimen's");
+        }
         std::filesystem::path p(specimen);
         if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
         c.specimen_file = p.string();
@@ -85,6 +108,16 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
         if (!import.empty()) c.genesis->imported = read_ball_list(import);  // only once every key is valid
     }
     return c;
+}
+
+FlatJointParams MaterialOverride::applied_to(FlatJointParams p) const {
+    if (effective_modulus_pa) p.effective_modulus_pa = *effective_modulus_pa;
+    if (stiffness_ratio) p.stiffness_ratio = *stiffness_ratio;
+    if (friction) p.friction = *friction;
+    if (bond_tensile_strength_pa) p.bond_tensile_strength_pa = *bond_tensile_strength_pa;
+    if (bond_cohesion_pa) p.bond_cohesion_pa = *bond_cohesion_pa;
+    if (bond_friction_angle_deg) p.bond_friction_angle_deg = *bond_friction_angle_deg;
+    return p;
 }
 
 LabCase load_lab_case(const std::string& path) { return parse_lab_case(read_file(path), path); }

@@ -11,6 +11,19 @@
 
 namespace crushlab {
 
+/// Material keys a case may give beside test.specimen_file ([flat_joint] with only these): the run's
+/// material replaces the one stored in the specimen (calibration reuses one packing this way).
+struct MaterialOverride {
+    std::optional<double> effective_modulus_pa, stiffness_ratio, friction;
+    std::optional<double> bond_tensile_strength_pa, bond_cohesion_pa, bond_friction_angle_deg;
+    bool any() const {
+        return effective_modulus_pa || stiffness_ratio || friction || bond_tensile_strength_pa || bond_cohesion_pa ||
+               bond_friction_angle_deg;
+    }
+    /// base with the given fields replaced.
+    FlatJointParams applied_to(FlatJointParams base) const;
+};
+
 struct LabCase {
     std::string path;                  ///< the case file
     std::string title;
@@ -18,6 +31,7 @@ struct LabCase {
     SimulationSettings settings;       ///< damping, time step; the linear model follows the material
     std::string specimen_file;         ///< a .clb to load (resolved against the case's folder), or empty
     std::optional<GenesisSpec> genesis;  ///< else: the specimen is built (once, then cached) from this
+    MaterialOverride material;         ///< with specimen_file: replaces the stored material's values
     bool vtk = true;                   ///< ball snapshots at the stages and at the end
     double checkpoint_every_s = 300.0;  ///< wall time between checkpoints [s]; 0: none (but on a signal)
     std::uint64_t checkpoint_every_steps = 0;  ///< also every this many steps; 0: not by steps

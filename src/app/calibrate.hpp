@@ -1,0 +1,70 @@
+#pragma once
+/// \file `crushlab calibrate`, `crushlab anova` and `crushlab fit` (docs/calibration.md): the orthogonal
+/// design run as parallel jobs into runs.csv, its ANOVA, and the automatic fit to the targets.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/run_directory.hpp"
+
+namespace crushlab {
+
+struct CalibrationFactor {
+    std::string key;             ///< case-file key path, e.g. flat_joint.effective_modulus_pa
+    std::string label;           ///< short name for tables and plots (default: the last key part)
+    std::vector<double> levels;  ///< three values
+    bool integer = false;        ///< the key is an integer in the base case
+    double fit_min = 0, fit_max = 0;  ///< the fit's bounds
+};
+
+/// A calibration file (examples/gypsum/calibrate.toml), validated.
+struct CalibrationSpec {
+    std::string path, title, text;
+    std::string design = "L27";
+    std::vector<std::uint64_t> seeds{1};
+    double alpha = 0.05;
+    std::vector<std::string> tests{"ucs", "brazilian"};
+    bool reuse_specimens = true;       ///< asked for; effective only when every factor is a material key
+    std::map<std::string, std::string> base_text;  ///< per test: the base lab case (TOML)
+    std::map<std::string, std::string> base_name;  ///< per test: where it came from
+    std::vector<CalibrationFactor> factors;
+    std::vector<std::string> target_keys;          ///< responses with a target, in calibration_responses order
+    std::vector<double> target_values, tolerances;
+    std::vector<bool> absolute;
+    // The fit.
+    int fit_max_runs = 16;
+    std::vector<std::uint64_t> confirm_seeds{1, 2, 3};
+
+    /// True when the packing does not depend on any factor (every factor is a flat-joint material key).
+    bool packing_independent() const;
+};
+
+CalibrationSpec parse_calibration(const std::string& text, const std::string& path);
+
+struct CalibrateOptions {
+    std::string file, out_dir, cache_dir;
+    int jobs = 0;                      ///< parallel runs; 0: one per core
+    bool progress = true;
+    bool retry_failed = false;
+    ExistingRun existing = ExistingRun::Refuse;
+};
+
+/// Runs the design (resuming: skipping finished runs), writes runs.csv as runs finish, then the ANOVA and
+/// its plots. Returns the number of runs that failed (0: the ANOVA was written).
+int calibrate_command(const CalibrateOptions& o);
+
+/// `crushlab anova RUNS.csv --out DIR`.
+void anova_command(const std::string& runs_csv, const std::string& out_dir, double alpha, bool progress);
+
+struct FitOptions {
+    std::string file, out_dir, cache_dir, design_dir;  ///< design_dir: a calibrate output to start from
+    int jobs = 0;
+    bool progress = true;
+    ExistingRun existing = ExistingRun::Refuse;
+};
+
+/// `crushlab fit FILE --out DIR`: returns 0 when the fitted material meets every tolerance, 1 otherwise.
+int fit_command(const FitOptions& o);
+
+}  // namespace crushlab
