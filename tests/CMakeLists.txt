@@ -22,6 +22,7 @@ add_executable(crushlab_tests
   analysis/fragments_test.cpp
   lab/curves_test.cpp
   lab/lab_test_test.cpp
+  calibration/calibration_test.cpp
 )
 target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main)
 target_include_directories(crushlab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

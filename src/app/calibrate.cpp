@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -208,7 +209,8 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
         c.factors.push_back(f);
     }
 
-    // Targets (default: the paper's laboratory Table 1) and tolerances (2 %, and ±0.01 for ν).
+    // Targets: those [targets] lists, or without it the paper's laboratory Table 1 for every response the
+    // tests measure; tolerances 2 %, and ±0.01 for ν.
     const std::vector<double> lab{41.49e6, 7.17e9, 0.31, 2.84e6};
     const std::vector<double> tol{0.02, 0.02, 0.01, 0.02};
     const toml::table* tt = top.table("targets");
@@ -216,14 +218,20 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
     if (tt) tr.emplace(*tt, path, "targets");
     for (std::size_t k = 0; k < calibration_responses().size(); ++k) {
         const std::string& name = calibration_responses()[k];
-        if (std::find(c.tests.begin(), c.tests.end(), test_of_response(name)) == c.tests.end()) continue;
+        const std::string tk = name == "poisson_ratio" ? "poisson_ratio_tolerance" : name.substr(0, name.rfind('_')) + "_tolerance";
+        if (tr && !tr->has(name)) {
+            if (tr->has(tk)) tr->fail(tk, tr->node(tk), "is given without the target " + name);
+            continue;
+        }
+        const bool measured = std::find(c.tests.begin(), c.tests.end(), test_of_response(name)) != c.tests.end();
+        if (!measured) {
+            if (tr) tr->fail(name, tr->node(name), "is not measured by the tests of [design] (" + test_of_response(name) + " is needed)");
+            continue;
+        }
         c.target_keys.push_back(name);
         c.absolute.push_back(name == "poisson_ratio");
-        c.target_values.push_back(tr ? tr->number_or(name, lab[k], Range::positive()) : lab[k]);
-        const std::string tk = name.substr(0, name.rfind('_') == std::string::npos ? name.size() : name.rfind('_'));
-        c.tolerances.push_back(tr ? tr->number_or(name == "poisson_ratio" ? "poisson_ratio_tolerance" : tk + "_tolerance", tol[k],
-                                                  Range::positive())
-                                  : tol[k]);
+        c.target_values.push_back(tr ? tr->number(name, Range::positive()) : lab[k]);
+        c.tolerances.push_back(tr ? tr->number_or(tk, tol[k], Range::positive()) : tol[k]);
     }
     if (tr) tr->finish();
     if (const toml::table* f = top.table("fit")) {

@@ -171,25 +171,42 @@ FitResult fit_parameters(const std::vector<FitParameter>& parameters, const std:
 
     double max_step = settings.max_step;
     while (best > 1.0 && result.evaluations < settings.max_evaluations) {
-        // Minimum-norm damped step from the best point: Δx = −Jᵀ (J Jᵀ + λ² I)⁻¹ r, in log-parameter units.
-        Matrix a(m, std::vector<double>(m, 0.0));
-        for (std::size_t i = 0; i < m; ++i)
-            for (std::size_t l = 0; l < m; ++l) {
-                for (std::size_t j = 0; j < k; ++j) a[i][l] += jacobian[i][j] * jacobian[l][j];
-                if (i == l) a[i][l] += settings.damping * settings.damping;
+        // Minimum-norm damped step from the best point, Δx = −Jᵀ (J Jᵀ + λ² I)⁻¹ r in log-parameter units, over
+        // the parameters free to move: one at a bound that the step pushes outward is held there and the
+        // step recomputed without it (the others then take its share).
+        std::vector<bool> free(k, true);
+        std::vector<double> dx(k, 0.0);
+        bool singular = false;
+        for (std::size_t pass = 0; pass <= k; ++pass) {
+            Matrix a(m, std::vector<double>(m, 0.0));
+            for (std::size_t i = 0; i < m; ++i)
+                for (std::size_t l = 0; l < m; ++l) {
+                    for (std::size_t j = 0; j < k; ++j)
+                        if (free[j]) a[i][l] += jacobian[i][j] * jacobian[l][j];
+                    if (i == l) a[i][l] += settings.damping * settings.damping;
+                }
+            std::vector<double> w, neg(m);
+            for (std::size_t i = 0; i < m; ++i) neg[i] = -best_r[i];
+            if (!solve(a, neg, w)) {
+                singular = true;
+                break;
             }
-        std::vector<double> w, neg(m);
-        for (std::size_t i = 0; i < m; ++i) neg[i] = -best_r[i];
-        if (!solve(a, neg, w)) {
+            bool held = false;
+            for (std::size_t j = 0; j < k; ++j) {
+                dx[j] = 0.0;
+                if (!free[j]) continue;
+                for (std::size_t i = 0; i < m; ++i) dx[j] += jacobian[i][j] * w[i];
+                const bool at_lo = best_x[j] <= lo[j] + 1e-12 && dx[j] < 0, at_hi = best_x[j] >= hi[j] - 1e-12 && dx[j] > 0;
+                if (at_lo || at_hi) free[j] = false, held = true;
+            }
+            if (!held) break;
+        }
+        if (singular) {
             result.reason = "the Jacobian is singular: no parameter moves some response";
             break;
         }
-        std::vector<double> dx(k, 0.0);
         double largest = 0;
-        for (std::size_t j = 0; j < k; ++j) {
-            for (std::size_t i = 0; i < m; ++i) dx[j] += jacobian[i][j] * w[i];
-            largest = std::max(largest, std::abs(dx[j]));
-        }
+        for (double d : dx) largest = std::max(largest, std::abs(d));
         if (largest > max_step)
             for (double& d : dx) d *= max_step / largest;
         std::vector<double> xn(k);
@@ -223,7 +240,7 @@ FitResult fit_parameters(const std::vector<FitParameter>& parameters, const std:
             best_x = xn;
             best_y = yn;
             best_r = rn;
-            max_step = settings.max_step;
+            max_step = std::min(settings.max_step, 2.0 * max_step);
         } else {
             max_step *= 0.5;
         }

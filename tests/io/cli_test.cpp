@@ -11,30 +11,16 @@
 
 #include <sys/wait.h>
 
+#include "support/command.hpp"
 #include "support/paper_material.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-    int status;
-    std::string err, out;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-Result crushlab(const std::string& args, const fs::path& dir) {
-    const fs::path err = dir / "stderr.txt", out = dir / "stdout.txt";
-    const std::string cmd = std::string(CRUSHLAB_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int raw = std::system(cmd.c_str());
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err), slurp(out)};
-}
+using crushlab::test::crushlab;
+using crushlab::test::Result;
+using crushlab::test::slurp;
 
 class Cli : public ::testing::Test {
 protected:

@@ -1,0 +1,33 @@
+#pragma once
+// Running the crushlab executable from a test: exit status, stderr and stdout.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace crushlab::test {
+
+struct Result {
+    int status;
+    std::string err, out;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Runs `crushlab args` with stdout and stderr captured in dir.
+inline Result crushlab(const std::string& args, const std::filesystem::path& dir) {
+    const std::filesystem::path err = dir / "stderr.txt", out = dir / "stdout.txt";
+    const std::string cmd = std::string(CRUSHLAB_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int raw = std::system(cmd.c_str());
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err), slurp(out)};
+}
+
+}  // namespace crushlab::test
