@@ -113,5 +113,43 @@ TEST(FlatJointObjectivity, PreloadedPairTurnedAndTranslatedRigidlyKeepsItsState)
     EXPECT_NEAR(t.surface_gap_m[0] / gap0, 1.0, 1e-9);
 }
 
+TEST(FlatJointMaterial, AReassignedMaterialCarriesTheElementsOnAsIfItHadBeenThereFromTheStart) {
+    // Elastic elements under a prescribed motion: their forces are the stiffness times the displacement
+    // history, so a table built with material A and given material B mid-way must hold what a pair with
+    // B from the start holds (calibration reuses one bonded packing this way).
+    FlatJointParams a = strong_joint(), b = strong_joint();
+    b.effective_modulus_pa = 1.7 * a.effective_modulus_pa;
+    b.stiffness_ratio = 2.6;
+    b.friction = 0.3;
+    b.bond_tensile_strength_pa = 2e12;
+    b.bond_cohesion_pa = 3e12;
+    b.bond_friction_angle_deg = 40.0;
+    Simulation first = joint_pair(a, kR1, kR2, kDt), only = joint_pair(b, kR1, kR2, kDt);
+    for (Simulation* s : {&first, &only}) {
+        s->balls().velocity[1] = {-2e-3, 1e-3, 0.5e-3};
+        s->balls().spin[1] = {0.3, 0.2, -0.4};
+        s->run(250);
+    }
+    JointTable t = first.joints();
+    reassign_joint_material(t, a, b);
+    first.adopt_flat_joints(t, b);
+    for (Simulation* s : {&first, &only}) s->run(250);
+    const JointTable &x = first.joints(), &y = only.joints();
+    EXPECT_DOUBLE_EQ(x.normal_stiffness[0], b.effective_modulus_pa / (kR1 + kR2));
+    EXPECT_DOUBLE_EQ(x.tensile_strength_pa[0], 2e12);
+    EXPECT_DOUBLE_EQ(x.cohesion_pa[0], 3e12);
+    EXPECT_NEAR(x.tan_friction_angle[0], std::tan(40.0 * kPi / 180.0), 1e-15);
+    EXPECT_EQ(first.flat_joint_params().friction, 0.3);
+    for (int e = 0; e < x.elements_per_joint; ++e) {
+        const std::size_t k = x.element(0, e);
+        ASSERT_GT(std::abs(y.element_normal_n[k]), 1e-3);
+        EXPECT_NEAR(x.element_normal_n[k], y.element_normal_n[k], 1e-9 * std::abs(y.element_normal_n[k]));
+        EXPECT_NEAR(x.element_moment_x[k], y.element_moment_x[k], 1e-9 * std::abs(y.element_moment_x[k]) + 1e-18);
+        EXPECT_NEAR(x.element_moment_y[k], y.element_moment_y[k], 1e-9 * std::abs(y.element_moment_y[k]) + 1e-18);
+        const Vec2 ds = x.element_shear_n[k] - y.element_shear_n[k];
+        EXPECT_LT(std::hypot(ds.x, ds.y), 1e-9 * std::hypot(y.element_shear_n[k].x, y.element_shear_n[k].y)) << e;
+    }
+}
+
 }  // namespace
 }  // namespace crushlab

@@ -63,6 +63,22 @@ TEST(LabCase, BadKeysNameFileLineAndKey) {
               std::string::npos);
 }
 
+TEST(LabCase, BesideASpecimenFileFlatJointOverridesTheMaterialOnly) {
+    const std::string head = "[test]\nkind = \"ucs\"\nspecimen_file = \"s.clb\"\n[flat_joint]\n";
+    const LabCase c = parse_lab_case(head + "effective_modulus_pa = 6e9\nbond_friction_angle_deg = 35\n", "case.toml");
+    EXPECT_TRUE(c.material.any());
+    FlatJointParams stored = test::paper_flat_joint();
+    const FlatJointParams used = c.material.applied_to(stored);
+    EXPECT_EQ(used.effective_modulus_pa, 6e9);
+    EXPECT_EQ(used.bond_friction_angle_deg, 35.0);
+    EXPECT_EQ(used.bond_cohesion_pa, stored.bond_cohesion_pa);      // not given: kept
+    EXPECT_EQ(used.installation_gap_m, stored.installation_gap_m);  // geometry: the specimen's
+    const std::string e = error_of(head + "installation_gap_m = 1e-4\n");
+    EXPECT_NE(e.find("case.toml:5: key 'flat_joint.installation_gap_m'"), std::string::npos) << e;
+    EXPECT_NE(e.find("only override the material"), std::string::npos) << e;
+    EXPECT_NE(error_of(head + "bond_friction_angle_deg = 90\n").find("flat_joint.bond_friction_angle_deg"), std::string::npos);
+}
+
 TEST(LabCase, ThePaperCasesCarryTable3) {
     for (const char* name : {"ucs", "brazilian", "ball_plane"}) {
         const LabCase c = load_lab_case(std::string(CRUSHLAB_SOURCE_DIR) + "/examples/gypsum/" + name + ".toml");
