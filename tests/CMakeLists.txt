@@ -37,8 +37,10 @@ add_executable(crushlab_slow_tests
   verification/energy_gas_test.cpp
   genesis/paper_sphere_test.cpp
   lab/paper_quick_test.cpp
+  calibration/fit_slow_test.cpp
 )
 target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(crushlab_slow_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(crushlab_slow_tests PRIVATE
   CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"
   CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

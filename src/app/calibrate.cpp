@@ -237,10 +237,15 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
     if (const toml::table* f = top.table("fit")) {
         TableReader r(*f, path, "fit");
         c.fit_max_runs = static_cast<int>(r.integer_or("max_runs", 16, 1, 1000));
-        if (r.has("confirm_seeds")) {
-            c.confirm_seeds.clear();
-            for (double s : r.numbers_or("confirm_seeds", {}, Range::non_negative())) c.confirm_seeds.push_back(static_cast<std::uint64_t>(s));
-            if (c.confirm_seeds.empty()) r.fail("confirm_seeds", r.node("confirm_seeds"), "must hold at least one seed");
+        for (const char* key : {"seeds", "confirm_seeds"}) {
+            if (!r.has(key)) continue;
+            auto& list = std::string(key) == "seeds" ? c.fit_seeds : c.confirm_seeds;
+            list.clear();
+            for (double s : r.numbers_or(key, {}, Range::non_negative())) {
+                if (s != std::floor(s) || s > 9e15) r.fail(key, r.node(key), "must be whole numbers >= 0");
+                list.push_back(static_cast<std::uint64_t>(s));
+            }
+            if (list.empty()) r.fail(key, r.node(key), "must hold at least one seed");
         }
         r.finish();
     }
@@ -649,25 +654,34 @@ int fit_command(const FitOptions& o) {
     std::vector<FitSample> design;
     if (!o.design_dir.empty()) {
         const RunsTable t = read_runs_csv((fs::path(o.design_dir) / "runs.csv").string());
+        // One sample per run: the mean over its complete seeds (as the fit's own points are seed means).
+        std::map<int, std::pair<FitSample, int>> by_run;
         for (const auto& row : t.rows) {
             if (row.status != "complete") continue;
-            FitSample s;
-            for (const auto& p : params) {
-                const auto it = std::find(t.factors.begin(), t.factors.end(), p.key);
-                if (it == t.factors.end())
-                    throw InputError(o.design_dir + "/runs.csv", 0, p.key, "is a factor of the fit but not a column of the design runs");
-                s.parameters.push_back(row.factor_value[static_cast<std::size_t>(it - t.factors.begin())]);
+            auto& [s, count] = by_run[row.run];
+            if (count == 0) {
+                for (const auto& p : params) {
+                    const auto it = std::find(t.factors.begin(), t.factors.end(), p.key);
+                    if (it == t.factors.end())
+                        throw InputError(o.design_dir + "/runs.csv", 0, p.key, "is a factor of the fit but not a column of the design runs");
+                    s.parameters.push_back(row.factor_value[static_cast<std::size_t>(it - t.factors.begin())]);
+                }
+                s.responses.assign(targets.size(), 0.0);
             }
-            for (const auto& tg : targets) {
-                const auto it = std::find(t.responses.begin(), t.responses.end(), tg.response);
-                s.responses.push_back(it == t.responses.end() ? NAN : row.response[static_cast<std::size_t>(it - t.responses.begin())]);
+            for (std::size_t k = 0; k < targets.size(); ++k) {
+                const auto it = std::find(t.responses.begin(), t.responses.end(), targets[k].response);
+                s.responses[k] += it == t.responses.end() ? NAN : row.response[static_cast<std::size_t>(it - t.responses.begin())];
             }
-            design.push_back(s);
+            ++count;
+        }
+        for (auto& [run, entry] : by_run) {
+            for (double& v : entry.first.responses) v /= entry.second;
+            design.push_back(entry.first);
         }
     }
     PointRunner runner(c, o.out_dir, o.cache_dir, o.jobs, o.progress);
     {
-        PointTask probe{"probe", {}, c.confirm_seeds.front()};
+        PointTask probe{"probe", {}, c.fit_seeds.front()};
         for (const auto& p : params) probe.values.push_back(p.start);
         validate_cases(runner, c, {probe});
     }
@@ -681,18 +695,26 @@ int fit_command(const FitOptions& o) {
     csv += ",worst_error_to_tolerance\n";
     const std::string csv_path = (fs::path(o.out_dir) / "fit.csv").string();
     int counter = 0;
-    std::vector<std::uint64_t> seeds{c.confirm_seeds.front()};
+    std::vector<std::uint64_t> seeds = c.fit_seeds;
     // Runs a batch of points over `seeds`, returning the seed means; every (point, seed) is its own folder,
     // so a resumed fit replays finished runs from their summaries.
     std::vector<std::vector<double>> scatter;  // per point of the last batch: sample std per target
+    std::set<std::string> distinct;            // the (point, seed) runs, each counted once
     const auto evaluate = [&](const std::vector<std::vector<double>>& points) {
         std::vector<PointTask> tasks;
         for (const auto& p : points) {
             ++counter;
+            // Folders named by the point itself: a point met again (the confirmation of a fitted seed, a
+            // resumed fit) finds its finished runs and costs nothing.
+            std::string key;
+            for (double v : p) key += fmt("%.17g;", v);
+            const std::uint64_t h = fnv1a(key.data(), key.size());
             for (std::uint64_t s : seeds) {
-                char label[32];
-                std::snprintf(label, sizeof label, "eval%02d_seed%llu", counter, static_cast<unsigned long long>(s));
+                char label[48];
+                std::snprintf(label, sizeof label, "point_%012llx_seed%llu", static_cast<unsigned long long>(h & 0xffffffffffffull),
+                              static_cast<unsigned long long>(s));
                 tasks.push_back({label, p, s});
+                distinct.insert(label);
             }
         }
         std::vector<PointOutcome> out(tasks.size());
@@ -717,7 +739,8 @@ int fit_command(const FitOptions& o) {
         }
         return means;
     };
-    std::string seeds_text = std::to_string(seeds.front());
+    std::string seeds_text;
+    for (std::uint64_t s : seeds) seeds_text += (seeds_text.empty() ? "" : " ") + std::to_string(s);
     const auto observe = [&](const FitIteration& it) {
         csv += std::to_string(it.evaluation) + "," + it.kind + "," + seeds_text;
         for (double p : it.parameters) csv += fmt(",%.17g", p);
@@ -745,7 +768,6 @@ int fit_command(const FitOptions& o) {
                                      jac.empty() ? "finite-difference" : "regression", w);
     }
     FitResult r = fit_parameters(params, targets, evaluate, settings, jac, start, observe);
-    int runs_used = r.evaluations;
 
     // Confirmation over several seeds: the seed mean within the tolerance, widened to twice the scatter.
     std::vector<FitTarget> widened = targets;
@@ -757,7 +779,6 @@ int fit_command(const FitOptions& o) {
         for (std::uint64_t s : seeds) seeds_text += (seeds_text.empty() ? "" : " ") + std::to_string(s);
         mean = evaluate({r.parameters}).front();
         sd = scatter.front();
-        runs_used += static_cast<int>(seeds.size());
         for (std::size_t t = 0; t < targets.size(); ++t) {
             const double spread = targets[t].absolute ? 2 * sd[t] : 2 * sd[t] / std::abs(mean[t]);
             widened[t].tolerance = std::max(targets[t].tolerance, spread);
@@ -773,13 +794,13 @@ int fit_command(const FitOptions& o) {
         FitSample from{r.parameters, mean};
         settings.max_evaluations = std::max(2, c.fit_max_runs / 2);
         r = fit_parameters(params, widened, evaluate, settings, r.jacobian, &from, observe);
-        runs_used += r.evaluations * static_cast<int>(seeds.size());
         if (r.worst <= 1.0) {
             mean = r.responses;
             confirmed = true;
             break;
         }
     }
+    const int runs_used = static_cast<int>(distinct.size());
     nlohmann::json j;
     j["status"] = confirmed ? "fitted" : "not fitted";
     j["reason"] = confirmed ? "the seed mean meets every tolerance" : r.reason;

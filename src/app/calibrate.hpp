@@ -34,6 +34,7 @@ struct CalibrationSpec {
     std::vector<bool> absolute;
     // The fit.
     int fit_max_runs = 16;
+    std::vector<std::uint64_t> fit_seeds{1};         ///< each iteration's point runs with these (their mean counts)
     std::vector<std::uint64_t> confirm_seeds{1, 2, 3};
 
     /// True when the packing does not depend on any factor (every factor is a flat-joint material key).

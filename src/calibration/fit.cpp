@@ -108,7 +108,12 @@ FitResult fit_parameters(const std::vector<FitParameter>& parameters, const std:
     }
     const auto point = [&](const std::vector<double>& lx) {
         std::vector<double> p(k);
-        for (std::size_t j = 0; j < k; ++j) p[j] = std::exp(lx[j]);
+        for (std::size_t j = 0; j < k; ++j) {
+            // Ten significant digits: readable case files, and exactly the start value when unchanged.
+            const double v = std::exp(lx[j]);
+            const double scale = std::pow(10.0, std::floor(std::log10(v)) - 9);
+            p[j] = std::round(v / scale) * scale;
+        }
         return p;
     };
     const auto record = [&](const std::string& kind, const std::vector<double>& lx, const std::vector<double>& y) {
