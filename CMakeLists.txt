@@ -90,6 +90,7 @@ add_library(crushlab_lib
   src/calibration/runs_anova.cpp
   src/calibration/fit.cpp
   src/app/calibrate.cpp
+  src/app/checkpoint.cpp
   src/app/run_case.cpp
   src/app/run_lab.cpp
   src/app/paper.cpp

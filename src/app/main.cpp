@@ -140,28 +140,28 @@ int main(int argc, char** argv) {
         };
         if (*run) {
             const std::string text = read_file(case_path);
-            if (is_lab_case_text(text)) {
-                LabRunOptions o;
-                o.out_dir = run_options.out_dir;
-                o.threads = run_options.threads;
-                o.progress = !quiet;
-                o.cache_dir = cache_dir;
-                o.existing = policy(force, resume);
-                try {
+            try {
+                if (is_lab_case_text(text)) {
+                    LabRunOptions o;
+                    o.out_dir = run_options.out_dir;
+                    o.threads = run_options.threads;
+                    o.progress = !quiet;
+                    o.cache_dir = cache_dir;
+                    o.existing = policy(force, resume);
                     run_lab(parse_lab_case(text, case_path), o);
-                } catch (const RunInterrupted& e) {
-                    std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
-                                 e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), o.out_dir.c_str());
-                    return 128 + e.signal;
-                } catch (const PhysicsFailure& e) {
-                    std::fprintf(stderr, "\ncrushlab: the run was stopped: %s\n  (summary.json says \"failed\"; history.csv and "
-                                         "cracks.csv hold the run up to here)\n", e.what());
-                    return 3;
+                } else {
+                    run_options.progress = !quiet;
+                    run_options.existing = policy(force, resume);
+                    run_case(parse_case(text, case_path), run_options);
                 }
-            } else {
-                run_options.progress = !quiet;
-                run_options.existing = policy(force, resume);
-                run_case(parse_case(text, case_path), run_options);
+            } catch (const RunInterrupted& e) {
+                std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
+                             e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), run_options.out_dir.c_str());
+                return 128 + e.signal;
+            } catch (const PhysicsFailure& e) {
+                std::fprintf(stderr, "\ncrushlab: the run was stopped: %s\n  (summary.json says \"failed\"; history.csv and "
+                                     "cracks.csv hold the run up to here)\n", e.what());
+                return 3;
             }
         } else if (*calibrate || *fit) {
             try {

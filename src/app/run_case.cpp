@@ -1,15 +1,20 @@
 #include "app/run_case.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <nlohmann/json.hpp>
 
+#include "app/checkpoint.hpp"
 #include "app/progress.hpp"
+#include "app/run_lab.hpp"
 #include "core/parallel.hpp"
 #include "io/case_build.hpp"
+#include "core/error.hpp"
+#include "io/binary_archive.hpp"
 #include "io/crack_log.hpp"
 #include "io/csv_writer.hpp"
 #include "io/run_directory.hpp"
@@ -112,22 +117,53 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         return CrackLoad{w.normal_force_n(), dot(w.point_m - w.start_point_m, w.normal)};
     };
 
-    if (prepare_run_directory(o.out_dir, o.existing)) {
-        std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
-        return;
+    namespace fs = std::filesystem;
+    const fs::path dir(o.out_dir);
+    const fs::path checkpoint_path = dir / kCheckpointFile;
+    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
+    bool resuming = false;
+    if (o.existing != ExistingRun::Replace && fs::exists(dir) && !fs::is_empty(dir)) {
+        if (prepare_run_directory(o.out_dir, o.existing)) {
+            std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
+            return;
+        }
+        resuming = fs::exists(checkpoint_path);
+        if (!resuming)
+            std::fprintf(stderr, "%s: incomplete and without a checkpoint, so the run restarts from the beginning\n",
+                         o.out_dir.c_str());
     }
-    const std::filesystem::path dir(o.out_dir);
-    std::filesystem::create_directories(dir / "vtk");
-    // A previous summary would describe another run: remove it before this one starts.
-    std::filesystem::remove(dir / "summary.json");
-    CsvWriter csv((dir / "history.csv").string(), history.columns());
+    StreamPosition history_at, cracks_at;
+    std::vector<std::pair<double, std::string>> series;
+    std::uint64_t snapshots = 0;
+    double wall_before_s = 0.0;
+    if (resuming) {
+        try {
+            BinaryReader r = open_checkpoint(read_file(checkpoint_path.string()), checkpoint_path.string(), c.text_hash, "run", c.path);
+            history_at = r.get<StreamPosition>();
+            cracks_at = r.get<StreamPosition>();
+            wall_before_s = r.get<double>();
+            snapshots = r.get<std::uint64_t>();
+            series.resize(r.get<std::uint64_t>() & 0xffffff);
+            for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
+            sim.load_state(r);
+            if (!r.done()) r.fail("it has data after its last section");
+        } catch (const std::exception& e) {
+            throw InputError(checkpoint_path.string(), 0, "", std::string("cannot resume: ") + e.what() +
+                                                                 "; give --force to start the run again");
+        }
+        std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
+                     static_cast<unsigned long long>(sim.step_count()));
+    } else {
+        prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
+    }
+    fs::create_directories(dir / "vtk");
+    // A previous summary would describe another run (or the interruption): remove it before this one goes on.
+    fs::remove(dir / "summary.json");
+    CsvWriter csv((dir / "history.csv").string(), history.columns(), resuming ? &history_at : nullptr);
     std::optional<CrackLogWriter> cracks;
-    if (c.flat_joint) {
-        std::filesystem::remove(dir / "cracks.csv");
-        cracks.emplace((dir / "cracks.csv").string());
-    }
+    if (c.flat_joint) cracks.emplace((dir / "cracks.csv").string(), resuming ? &cracks_at : nullptr);
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
-    std::size_t snapshots = 0;
+    pvd.restore(series);
     auto snapshot = [&]() {
         if (!c.output.vtk) return;
         const std::string name = snapshot_name(snapshots++);
@@ -136,6 +172,18 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     };
 
     const auto wall_start = std::chrono::steady_clock::now();
+    auto elapsed_s = [&] { return wall_before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+    auto write_checkpoint = [&] {
+        BinaryWriter w;
+        w.put(csv.position());
+        w.put(cracks ? cracks->position() : StreamPosition{});
+        w.put(elapsed_s());
+        w.put(snapshots);
+        w.put(static_cast<std::uint64_t>(pvd.entries().size()));
+        for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
+        sim.save_state(w);
+        write_checkpoint_file(checkpoint_path.string(), c.text_hash, "run", w);
+    };
     Progress progress(o.progress);
     auto fraction = [&]() {
         return c.stop.steps ? static_cast<double>(sim.step_count()) / static_cast<double>(c.stop.steps)
@@ -151,8 +199,12 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     }
     std::fprintf(stderr, "crushlab run %s: %zu balls, %zu walls, %d threads\n", c.path.c_str(), sim.balls().size(),
                  sim.walls().size(), thread_count());
-    snapshot();
-    csv.row(history.sample(sim));
+    if (!resuming) {
+        snapshot();
+        csv.row(history.sample(sim));
+    }
+    SignalGuard signals;
+    CheckpointSchedule schedule(c.output.checkpoint_every_s, c.output.checkpoint_every_steps);
     while (!done()) {
         sim.step();
         if (cracks && !sim.step_cracks().empty()) cracks->write(sim.step_cracks(), current_load());
@@ -160,12 +212,26 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         if (s % c.output.history_every_steps == 0) csv.row(history.sample(sim));
         if (c.output.vtk_every_steps && s % c.output.vtk_every_steps == 0) snapshot();
         progress.update(std::min(1.0, fraction()), s);
+        if (const int sig = SignalGuard::pending(); sig != 0) {
+            write_checkpoint();
+            const nlohmann::json j = {{"status", "interrupted"}, {"reason", sig == SIGINT ? "SIGINT" : "SIGTERM"},
+                                      {"case", c.path}, {"step", s}, {"time_s", sim.time_s()}, {"wall_seconds", elapsed_s()},
+                                      {"checkpoint", kCheckpointFile}, {"crushlab_version", CRUSHLAB_VERSION}};
+            write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    std::error_code ec;
+    fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work
+            throw RunInterrupted(sig, s);
+        }
+        if (schedule.due(s)) {
+            write_checkpoint();
+            schedule.written();
+        }
     }
     if (sim.step_count() % c.output.history_every_steps != 0) csv.row(history.sample(sim));
     if (!c.output.vtk_every_steps || sim.step_count() % c.output.vtk_every_steps != 0) snapshot();
     csv.flush();
     if (cracks) cracks->flush();
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const double wall_s = elapsed_s();
 
     nlohmann::json j;
     j["status"] = "complete";
@@ -196,12 +262,16 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         j["joints"] = {{"installed", jc.installed}, {"bonded", jc.bonded}, {"gapped", jc.gapped}, {"slit", jc.slit},
                        {"deleted", jc.deleted}, {"bonded_elements", jc.bonded_elements},
                        {"elements_per_joint", sim.joints().elements_per_joint}};
-        j["outputs"]["cracks"] = "cracks.csv";
-        j["outputs"]["crack_rows"] = cracks->rows();
     }
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", csv.rows()},
                     {"vtk_series", c.output.vtk ? "vtk/balls.pvd" : ""}, {"vtk_snapshots", snapshots}};
+    if (cracks) {
+        j["outputs"]["cracks"] = "cracks.csv";
+        j["outputs"]["crack_rows"] = cracks->rows();
+    }
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    std::error_code ec;
+    fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work
 
     std::fprintf(stderr,
                  "done: %llu steps to t = %.6g s (time step %.3g s) in %s on %d threads, %.3g ball-steps/s; "

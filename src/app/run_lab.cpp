@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/fragments.hpp"
+#include "app/checkpoint.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -19,36 +20,6 @@
 #include "io/vtk_writer.hpp"
 
 namespace crushlab {
-namespace {
-
-constexpr char kCheckpointMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'C'};
-constexpr std::uint32_t kCheckpointVersion = 1;
-constexpr const char* kCheckpointFile = "checkpoint.clc";
-
-volatile std::sig_atomic_t g_signal = 0;
-extern "C" void note_signal(int sig) { g_signal = sig; }
-
-// SIGINT and SIGTERM are noted (the run loop checks between steps) while a run is in progress.
-class SignalGuard {
-public:
-    SignalGuard() {
-        g_signal = 0;
-        old_int_ = std::signal(SIGINT, note_signal);
-        old_term_ = std::signal(SIGTERM, note_signal);
-    }
-    ~SignalGuard() {
-        std::signal(SIGINT, old_int_);
-        std::signal(SIGTERM, old_term_);
-    }
-    SignalGuard(const SignalGuard&) = delete;
-    SignalGuard& operator=(const SignalGuard&) = delete;
-
-private:
-    void (*old_int_)(int) = SIG_DFL;
-    void (*old_term_)(int) = SIG_DFL;
-};
-
-}  // namespace
 
 Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source) {
     if (!c.specimen_file.empty()) {
@@ -135,11 +106,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     if (resuming) {
         try {
             const std::string bytes = read_file(checkpoint_path.string());
-            std::uint32_t version = 0;
-            BinaryReader r = open_sealed(bytes, kCheckpointMagic, 1, kCheckpointVersion, checkpoint_path.string(),
-                                         "is not a valid checkpoint", version);
-            if (r.get<std::uint64_t>() != c.text_hash)
-                r.fail("it was written for another text of " + c.path + " (give --force to start again)");
+            BinaryReader r = open_checkpoint(bytes, checkpoint_path.string(), c.text_hash, "lab", c.path);
             history_at = r.get<StreamPosition>();
             cracks_at = r.get<StreamPosition>();
             wall_before_s = r.get<double>();
@@ -186,7 +153,6 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     auto elapsed_s = [&] { return wall_before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     auto write_checkpoint = [&] {
         BinaryWriter w;
-        w.put(c.text_hash);
         w.put(history.position());
         w.put(cracks.position());
         w.put(elapsed_s());
@@ -195,7 +161,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
         sim.save_state(w);
         test.save_state(w);
-        write_file_atomic(checkpoint_path.string(), seal(kCheckpointMagic, kCheckpointVersion, w.bytes));
+        write_checkpoint_file(checkpoint_path.string(), c.text_hash, "lab", w);
     };
     auto write_status = [&](const std::string& status, const std::string& reason) {
         nlohmann::json j = {{"status", status}, {"reason", reason}, {"test", name}, {"case", c.path},
@@ -210,7 +176,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         history.row(test.sample());
     }
     SignalGuard signals;
-    auto last_checkpoint = std::chrono::steady_clock::now();
+    CheckpointSchedule schedule(c.checkpoint_every_s, c.checkpoint_every_steps);
     try {
         while (!test.done()) {
             test.step(sim);
@@ -221,21 +187,14 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             if (test.sampled()) history.row(test.sample());
             if (const auto label = test.snapshot_request(); label && *label != "final") snapshot(*label);
             progress.update(-1.0, sim.step_count(), false, test.describe());
-            if (g_signal != 0) {
-                const int sig = g_signal;
+            if (const int sig = SignalGuard::pending(); sig != 0) {
                 write_checkpoint();
                 write_status("interrupted", sig == SIGINT ? "SIGINT" : "SIGTERM");
                 throw RunInterrupted(sig, sim.step_count());
             }
-            const bool by_steps = c.checkpoint_every_steps > 0 && sim.step_count() % c.checkpoint_every_steps == 0;
-            bool by_time = false;
-            if (c.checkpoint_every_s > 0.0 && sim.step_count() % 64 == 0) {
-                const auto now = std::chrono::steady_clock::now();
-                by_time = std::chrono::duration<double>(now - last_checkpoint).count() >= c.checkpoint_every_s;
-            }
-            if (by_steps || by_time) {
+            if (schedule.due(sim.step_count())) {
                 write_checkpoint();
-                last_checkpoint = std::chrono::steady_clock::now();
+                schedule.written();
             }
         }
     } catch (const RunInterrupted&) {

@@ -1,5 +1,7 @@
 #include "io/case_file.hpp"
 
+#include "io/binary_archive.hpp"
+
 #include <fstream>
 #include <map>
 #include <set>
@@ -213,6 +215,8 @@ void read_output(TableReader r, CaseConfig& c, const std::set<std::string>& wall
     c.output.load_wall = r.string_or("load_wall", "");
     if (!c.output.load_wall.empty() && !walls.count(c.output.load_wall))
         r.fail("load_wall", r.node("load_wall"), "names wall '" + c.output.load_wall + "', which the case does not define");
+    c.output.checkpoint_every_s = r.number_or("checkpoint_every_s", 300.0, Range::non_negative());
+    c.output.checkpoint_every_steps = static_cast<std::uint64_t>(r.integer_or("checkpoint_every_steps", 0, 0, std::int64_t{1} << 62));
     r.finish();
 }
 
@@ -222,6 +226,7 @@ CaseConfig parse_case(const std::string& text, const std::string& path) {
     const toml::table root = parse_toml(text, path);
     CaseConfig c;
     c.path = path;
+    c.text_hash = fnv1a(text.data(), text.size());
     TableReader r(root, path, "");
     c.title = r.string_or("title", "");
     const toml::table* sim = r.table("simulation");

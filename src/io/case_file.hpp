@@ -35,12 +35,15 @@ struct OutputSpec {
     std::uint64_t vtk_every_steps = 0;     ///< 0: first and last state only
     bool vtk = true;
     std::string load_wall;                 ///< wall whose force and displacement each crack event records
+    double checkpoint_every_s = 300.0;     ///< wall time between checkpoints [s]; 0: none (but on a signal)
+    std::uint64_t checkpoint_every_steps = 0;  ///< also every this many steps; 0: not by steps
 };
 
 /// A validated case.
 struct CaseConfig {
     std::string path;                      ///< the file it came from
     std::string title;                     ///< free text
+    std::uint64_t text_hash = 0;           ///< FNV-1a of the case text (a checkpoint belongs to one case)
     SimulationSettings settings;
     std::optional<CloudSpec> packing;      ///< generated balls, if any
     std::vector<BallSpec> balls;           ///< explicit balls

@@ -1,6 +1,7 @@
 // The command line as a user meets it: exit status, messages on stderr, the files of a run directory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,17 @@ protected:
     fs::path write(const std::string& name, const std::string& text) {
         std::ofstream(dir_ / name) << text;
         return dir_ / name;
+    }
+    /// Starts `crushlab <common><dir_/run> --threads 1 --quiet`, sends sig once its first checkpoint is
+    /// there, and returns its exit status (stderr in dir_/run.err).
+    int stop_after_checkpoint(const std::string& common, const std::string& run, const char* sig) {
+        const fs::path out = dir_ / run;
+        const std::string script = "OMP_WAIT_POLICY=PASSIVE " + std::string(CRUSHLAB_EXE) + " " + common + out.string() +
+                                   " --threads 1 --quiet 2>" + (dir_ / (run + ".err")).string() + " & pid=$!; "
+                                   "while [ ! -f " + (out / "checkpoint.clc").string() + " ]; do sleep 0.02; done; "
+                                   "sleep 0.1; kill -" + sig + " $pid; wait $pid; echo $? > " + (dir_ / (run + ".rc")).string();
+        EXPECT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
+        return std::stoi(slurp(dir_ / (run + ".rc")));
     }
     fs::path dir_;
 };
@@ -219,15 +231,7 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
     const Result straight = crushlab(common + (dir_ / "A").string() + " --threads 1", dir_);
     ASSERT_EQ(straight.status, 0) << straight.err;
     EXPECT_FALSE(fs::exists(dir_ / "A" / "checkpoint.clc"));  // removed once the run is complete
-    auto stop_after_first_checkpoint = [&](const std::string& run, const char* sig) {
-        const fs::path out = dir_ / run;
-        const std::string script = "OMP_WAIT_POLICY=PASSIVE " + std::string(CRUSHLAB_EXE) + " " + common + out.string() +
-                                   " --threads 1 --quiet 2>" + (dir_ / (run + ".err")).string() + " & pid=$!; "
-                                   "while [ ! -f " + (out / "checkpoint.clc").string() + " ]; do sleep 0.02; done; "
-                                   "sleep 0.1; kill -" + sig + " $pid; wait $pid; echo $? > " + (dir_ / (run + ".rc")).string();
-        EXPECT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
-        return std::stoi(slurp(dir_ / (run + ".rc")));
-    };
+    auto stop_after_first_checkpoint = [&](const std::string& run, const char* sig) { return stop_after_checkpoint(common, run, sig); };
     EXPECT_EQ(stop_after_first_checkpoint("K", "KILL"), 137);
     EXPECT_FALSE(fs::exists(dir_ / "K" / "summary.json"));
     const Result resumed = crushlab(common + (dir_ / "K").string() + " --threads 2 --resume", dir_);
@@ -255,6 +259,63 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
     EXPECT_EQ(other.status, 2);
     EXPECT_NE(other.err.find("another text"), std::string::npos) << other.err;
     EXPECT_NE(other.err.find("--force"), std::string::npos) << other.err;
+}
+
+TEST_F(Cli, PlainRunsResumeBitForBitToo) {
+    // 150 weakly bonded balls dropped on a floor (558 element breaks): straight through; killed after its
+    // first checkpoint and resumed on 2 threads; stopped by SIGINT and resumed. Same bytes everywhere.
+    const fs::path c = write("drop.toml", R"([simulation]
+steps = 40000
+gravity_m_per_s2 = [0, 0, -9.81]
+damping = 0.3
+time_step_s = 2e-6
+[flat_joint]
+effective_modulus_pa = 1e8
+stiffness_ratio = 2.0
+friction = 0.5
+bond_tensile_strength_pa = 2e3
+bond_cohesion_pa = 4e3
+bond_friction_angle_deg = 30.0
+installation_gap_m = 3e-4
+[packing]
+balls = 150
+diameter_min_m = 1.0e-3
+diameter_max_m = 1.4e-3
+density_kg_per_m3 = 2650
+region_min_m = [0, 0, 0.001]
+region_max_m = [0.008, 0.008, 0.012]
+seed = 4
+[[walls]]
+name = "floor"
+point_m = [0, 0, 0]
+normal = [0, 0, 1]
+[output]
+history = ["step", "time", "kinetic_energy", "cracks", "wall_force:floor"]
+history_every_steps = 50
+vtk_every_steps = 10000
+checkpoint_every_steps = 5000
+)");
+    const std::string common = "run " + c.string() + " --out ";
+    const Result straight = crushlab(common + (dir_ / "A").string() + " --threads 1", dir_);
+    ASSERT_EQ(straight.status, 0) << straight.err;
+    EXPECT_FALSE(fs::exists(dir_ / "A" / "checkpoint.clc"));
+    EXPECT_EQ(stop_after_checkpoint(common, "K", "KILL"), 137);
+    const Result resumed = crushlab(common + (dir_ / "K").string() + " --threads 2 --resume", dir_);
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("resuming from its checkpoint at step"), std::string::npos) << resumed.err;
+    EXPECT_EQ(stop_after_checkpoint(common, "I", "INT"), 130);
+    EXPECT_NE(slurp(dir_ / "I" / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+    EXPECT_NE(slurp(dir_ / "I.err").find("--resume"), std::string::npos) << slurp(dir_ / "I.err");
+    const Result resumed_int = crushlab(common + (dir_ / "I").string() + " --threads 1 --resume", dir_);
+    ASSERT_EQ(resumed_int.status, 0) << resumed_int.err;
+    for (const char* run : {"K", "I"})
+        for (const char* file : {"history.csv", "cracks.csv", "vtk/balls.pvd", "vtk/balls_000004.vtu"}) {
+            const std::string want = slurp(dir_ / "A" / file);
+            ASSERT_GT(want.size(), 100u) << file;
+            EXPECT_TRUE(slurp(dir_ / run / file) == want) << run << "/" << file << " differs";
+        }
+    const std::string breaks = slurp(dir_ / "A" / "cracks.csv");
+    EXPECT_GT(std::count(breaks.begin(), breaks.end(), '\n'), 100);
 }
 
 TEST_F(Cli, AnUnstableRunStopsWithExitThreeAndSaysWhy) {

@@ -1,0 +1,50 @@
+#include "app/checkpoint.hpp"
+
+#include <csignal>
+#include <stdexcept>
+
+#include "io/run_directory.hpp"
+
+namespace crushlab {
+namespace {
+
+constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'C'};
+constexpr std::uint32_t kVersion = 2;  // 2: a kind after the text hash
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void note_signal(int sig) { g_signal = sig; }
+
+}  // namespace
+
+void write_checkpoint_file(const std::string& path, std::uint64_t text_hash, const std::string& kind, const BinaryWriter& payload) {
+    BinaryWriter w;
+    w.put(text_hash);
+    w.put_string(kind);
+    w.bytes += payload.bytes;
+    write_file_atomic(path, seal(kMagic, kVersion, w.bytes));
+}
+
+BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, std::uint64_t text_hash,
+                             const std::string& kind, const std::string& case_path) {
+    std::uint32_t version = 0;
+    BinaryReader r = open_sealed(bytes, kMagic, kVersion, kVersion, path, "is not a valid checkpoint", version);
+    if (r.get<std::uint64_t>() != text_hash) r.fail("it was written for another text of " + case_path + " (give --force to start again)");
+    const std::string k = r.string();
+    if (k != kind) r.fail("it is the checkpoint of a " + k + " case, not of a " + kind + " case");
+    return r;
+}
+
+SignalGuard::SignalGuard() {
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, note_signal);
+    old_term_ = std::signal(SIGTERM, note_signal);
+}
+
+SignalGuard::~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+}
+
+int SignalGuard::pending() { return g_signal; }
+
+}  // namespace crushlab

@@ -1,0 +1,57 @@
+#pragma once
+/// \file What the run commands share for checkpoints (docs/reliability.md): the checkpoint container
+/// (magic CRUSHCLC, version, the case text's hash, a kind, the payload), when one is due, and the
+/// SIGINT/SIGTERM flag the run loops check between steps.
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "io/binary_archive.hpp"
+
+namespace crushlab {
+
+inline constexpr const char* kCheckpointFile = "checkpoint.clc";
+
+/// Seals payload (written after the header by the caller's BinaryWriter) as a checkpoint of a case text
+/// and writes it atomically. kind: "lab" or "run" (a checkpoint of one kind is refused by the other).
+void write_checkpoint_file(const std::string& path, std::uint64_t text_hash, const std::string& kind, const BinaryWriter& payload);
+
+/// Opens a checkpoint for reading past its header. Throws std::runtime_error saying what is wrong: not a
+/// checkpoint, damaged, a newer version, another kind, or another case text (then give --force).
+BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, std::uint64_t text_hash,
+                             const std::string& kind, const std::string& case_path);
+
+/// Checkpoint cadence: every `every_s` of wall time (checked every 64 steps) and every `every_steps`.
+class CheckpointSchedule {
+public:
+    CheckpointSchedule(double every_s, std::uint64_t every_steps)
+        : every_s_(every_s), every_steps_(every_steps), last_(std::chrono::steady_clock::now()) {}
+    bool due(std::uint64_t step) const {
+        if (every_steps_ > 0 && step % every_steps_ == 0) return true;
+        return every_s_ > 0.0 && step % 64 == 0 &&
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= every_s_;
+    }
+    void written() { last_ = std::chrono::steady_clock::now(); }
+
+private:
+    double every_s_;
+    std::uint64_t every_steps_;
+    std::chrono::steady_clock::time_point last_;
+};
+
+/// While alive, SIGINT and SIGTERM are noted instead of ending the process; pending() says which came
+/// (0: none). The previous handlers come back when it goes.
+class SignalGuard {
+public:
+    SignalGuard();
+    ~SignalGuard();
+    SignalGuard(const SignalGuard&) = delete;
+    SignalGuard& operator=(const SignalGuard&) = delete;
+    static int pending();
+
+private:
+    void (*old_int_)(int);
+    void (*old_term_)(int);
+};
+
+}  // namespace crushlab
