@@ -82,6 +82,7 @@ add_library(crushlab_lib
   src/io/lab_case.cpp
   src/io/specimen_cache.cpp
   src/analysis/fragments.cpp
+  src/analysis/cone_core.cpp
   src/lab/curves.cpp
   src/lab/lab_test.cpp
   src/calibration/design.cpp
@@ -91,6 +92,7 @@ add_library(crushlab_lib
   src/calibration/fit.cpp
   src/app/calibrate.cpp
   src/app/checkpoint.cpp
+  src/app/analyze.cpp
   src/app/run_case.cpp
   src/app/run_lab.cpp
   src/app/paper.cpp
@@ -103,7 +105,7 @@ target_include_directories(crushlab_lib PUBLIC src)
 
 target_compile_definitions(crushlab_lib PUBLIC CRUSHLAB_VERSION="${PROJECT_VERSION}")
 # Where `crushlab paper` finds tools/plot_lab.py (plots are skipped when it is not there).
-set_source_files_properties(src/app/paper.cpp src/app/calibrate.cpp PROPERTIES COMPILE_DEFINITIONS CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(src/app/paper.cpp src/app/calibrate.cpp src/app/analyze.cpp PROPERTIES COMPILE_DEFINITIONS CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(crushlab_lib PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 add_executable(crushlab src/app/main.cpp)

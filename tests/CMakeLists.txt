@@ -20,6 +20,7 @@ add_executable(crushlab_tests
   io/cli_test.cpp
   io/lab_case_test.cpp
   analysis/fragments_test.cpp
+  analysis/cone_core_test.cpp
   lab/curves_test.cpp
   lab/lab_test_test.cpp
   calibration/calibration_test.cpp

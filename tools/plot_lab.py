@@ -9,7 +9,8 @@ RUN_DIR/plots/cracks.png (tension and shear cracks against displacement, with th
 axis) and RUN_DIR/plots/sections.png: the cross-section through the loading axis (a slab three mean
 ball radii thick) at each load stage the run reached and after failure, the balls of the latest snapshot
 (snapshots/*.csv) and the cracks so far (cracks.csv) in two colours, tension and shear; after failure the
-balls are coloured by fragment. Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
+balls are coloured by fragment; and for the ball-plane test RUN_DIR/plots/velocity.png: the velocity field
+in that slab just after failure relative to the sphere's mean, with the cone core marked. Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
 lacks its inputs."""
 import csv
 import json
@@ -175,6 +176,55 @@ def sections(run, s):
     return True
 
 
+def velocity(run, s):
+    """The paper's Figure 15: the velocity field just after failure in the slab through the loading axis,
+    relative to the sphere's mean velocity, with the cone core (cone_core.csv) marked."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    snap = [x for x in s.get("outputs", {}).get("snapshots", []) if x.get("label") == "failure"]
+    if s.get("test") != "ball_plane" or not snap or not os.path.isfile(os.path.join(run, snap[0]["csv"])):
+        return False
+    rows = read_csv(os.path.join(run, snap[0]["csv"]))
+    core = set()
+    if os.path.isfile(os.path.join(run, "cone_core.csv")):
+        core = {r["id"] for r in read_csv(os.path.join(run, "cone_core.csv"))}
+    n = len(rows)
+    mean = [sum(float(r[k]) for r in rows) / n for k in ("vx_m_per_s", "vy_m_per_s", "vz_m_per_s")]
+    radius = sum(float(r["radius_m"]) for r in rows) / n
+    centre = sum(float(r["y_m"]) for r in rows) / n
+    circles, colours, arrows = [], [], []
+    for r in rows:
+        d = float(r["y_m"]) - centre
+        rr = float(r["radius_m"])
+        if abs(d) >= rr or abs(d) > 1.5 * radius + rr:
+            continue
+        x, z = 1e3 * float(r["x_m"]), 1e3 * float(r["z_m"])
+        circles.append(Circle((x, z), 1e3 * (rr * rr - d * d) ** 0.5))
+        colours.append("#f4a582" if r["id"] in core else "#e0e0e0")
+        arrows.append((x, z, float(r["vx_m_per_s"]) - mean[0], float(r["vz_m_per_s"]) - mean[2]))
+    fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
+    ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors="white", linewidths=0.2))
+    if arrows:
+        q = ax.quiver([a[0] for a in arrows], [a[1] for a in arrows], [a[2] for a in arrows], [a[3] for a in arrows],
+                      color="#333333", width=0.0025, angles="xy")
+        speed = max((a[2] ** 2 + a[3] ** 2) ** 0.5 for a in arrows)
+        ax.quiverkey(q, 0.80, 0.03, speed, "%.3g m/s" % speed, labelpos="E", coordinates="axes", fontproperties={"size": 8})
+    cc = s.get("cone_core", {})
+    note = ("cone core (orange): %d balls, %.1f mm across, %.1f mm deep" % (cc["balls"], 1e3 * cc["diameter_m"], 1e3 * cc["depth_m"])
+            if cc.get("found") else "no cone core found: " + cc.get("note", ""))
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_title("velocity relative to the sphere's mean just after failure (step %d, %.3g kN)\n%s"
+                 % (snap[0]["step"], 1e-3 * snap[0]["force_n"], note), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "plots", "velocity.png"))
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__, file=sys.stderr)
@@ -185,6 +235,7 @@ def main():
         curve(run, h, s)
         cracks(run, h, s)
         extra = ", sections.png" if sections(run, s) else ""
+        extra += ", velocity.png" if velocity(run, s) else ""
         print("wrote %s/plots/curve.png, cracks.png%s" % (run, extra), file=sys.stderr)
 
 

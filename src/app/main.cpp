@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/analyze.hpp"
 #include "app/bench.hpp"
 #include "app/calibrate.hpp"
 #include "app/genesis_command.hpp"
@@ -121,6 +122,11 @@ int main(int argc, char** argv) {
     fit->add_option("--cache", fit_options.cache_dir, "Specimen cache folder");
     fit->add_flag("--quiet", quiet, "No progress lines");
 
+    std::string analyze_dir;
+    CLI::App* analyze = app.add_subcommand("analyze", "Recompute the breakage analysis and plots of a finished lab-test run");
+    analyze->add_option("run", analyze_dir, "Run directory")->required()->check(CLI::ExistingDirectory);
+    analyze->add_flag("--quiet", quiet, "No progress lines");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -181,6 +187,8 @@ int main(int argc, char** argv) {
                              e.signal == SIGINT ? "SIGINT" : "SIGTERM", *calibrate ? "calibrate" : "fit", file.c_str(), out.c_str());
                 return 128 + e.signal;
             }
+        } else if (*analyze) {
+            analyze_command(analyze_dir, !quiet);
         } else if (*anova) {
             anova_command(anova_runs, anova_out, anova_alpha, !quiet);
         } else if (*paper) {

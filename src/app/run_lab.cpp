@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/fragments.hpp"
+#include "app/analyze.hpp"
 #include "app/checkpoint.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
@@ -133,16 +133,88 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     pvd.restore(series);
     // A snapshot: the balls as VTK for ParaView and as CSV for the plotting tools (the cross-sections).
-    auto snapshot = [&](const std::string& label, const std::vector<std::int32_t>* fragment = nullptr) {
-        if (!c.vtk) return;
-        const std::string name = "balls_" + label + ".vtu";
-        write_balls_vtu((dir / "vtk" / name).string(), sim.balls(), fragment);
-        write_balls_csv((dir / "snapshots" / ("balls_" + label + ".csv")).string(), sim.balls(), fragment);
-        pvd.add(sim.time_s(), name);
+    // A snapshot: the balls, joints and cracks so far as VTK for ParaView, the balls as CSV for the plotting
+    // tools, and an entry in the summary's list with the load and the plates. The joint and crack series
+    // (.pvd) are rebuilt from that list, which the checkpoint holds.
+    auto record_snapshot = [&](const std::string& label) {
         const auto [force, travel] = test.current_load(sim);
-        snapshots.push_back({{"label", label}, {"file", "vtk/" + name}, {"csv", "snapshots/balls_" + label + ".csv"},
-                             {"step", sim.step_count()}, {"force_n", force}, {"displacement_m", travel},
-                             {"cracks", {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}}}});
+        nlohmann::json walls = nlohmann::json::object();
+        for (const Wall& w : sim.walls())
+            walls[w.name] = {{"point_m", {w.point_m.x, w.point_m.y, w.point_m.z}},
+                             {"normal", {w.normal.x, w.normal.y, w.normal.z}},
+                             {"velocity_m_per_s", {w.velocity_m_per_s.x, w.velocity_m_per_s.y, w.velocity_m_per_s.z}}};
+        snapshots.push_back({{"label", label}, {"file", c.vtk ? "vtk/balls_" + label + ".vtu" : ""}, {"csv", "snapshots/balls_" + label + ".csv"},
+                             {"step", sim.step_count()}, {"time_s", sim.time_s()}, {"force_n", force}, {"displacement_m", travel},
+                             {"cracks", {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}}},
+                             {"walls", walls}});
+    };
+    // The balls as CSV (the plots, the analysis), and at failure and at the end the joints too.
+    auto write_state_csv = [&](const std::string& label, const std::vector<std::int32_t>* fragment,
+                               const std::vector<std::int32_t>* cone) {
+        write_balls_csv((dir / "snapshots" / ("balls_" + label + ".csv")).string(), sim.balls(), fragment, cone);
+        if (label != "failure" && label != "final") return;
+        std::string csv = "ball1_id,ball2_id,bonded_elements,elements\n";
+        const JointTable& t = sim.joints();
+        for (std::size_t k = 0; k < t.size(); ++k)
+            if (t.active[k])
+                csv += std::to_string(sim.balls().id[t.ball1[k]]) + "," + std::to_string(sim.balls().id[t.ball2[k]]) + "," +
+                       std::to_string(t.bonded_elements[k]) + "," + std::to_string(t.elements_per_joint) + "\n";
+        write_file_atomic((dir / "snapshots" / ("joints_" + label + ".csv")).string(), csv);
+    };
+    auto write_snapshot_files = [&](const std::string& label, const std::vector<std::int32_t>* fragment,
+                                    const std::vector<std::int32_t>* cone) {
+        const std::string name = "balls_" + label + ".vtu";
+        write_balls_vtu((dir / "vtk" / name).string(), sim.balls(), fragment, cone);
+        pvd.add(sim.time_s(), name);
+        write_joints_vtu((dir / "vtk" / ("joints_" + label + ".vtu")).string(), sim.balls(), sim.joints());
+        write_walls_vtu((dir / "vtk" / ("walls_" + label + ".vtu")).string(), sim.walls(), 1.5 * specimen.vessel.smallest_dimension_m());
+        cracks.flush();
+        std::vector<CrackPoint> points;
+        for (const CrackRecord& r : read_crack_log((dir / "cracks.csv").string())) {
+            int stage = 0;  // the snapshot it first appears in (1: the first after "initial")
+            for (std::size_t k = 1; k < snapshots.size(); ++k)
+                if (snapshots[k]["step"].get<std::uint64_t>() >= r.step) {
+                    stage = static_cast<int>(k);
+                    break;
+                }
+            points.push_back({r.position_m, r.normal, r.shear, stage, r.step, r.size_m, r.load_force_n});
+        }
+        if (!points.empty()) write_cracks_vtu((dir / "vtk" / ("cracks_" + label + ".vtu")).string(), points);
+        std::vector<std::pair<double, std::string>> joint_series, crack_series, wall_series;
+        for (const auto& e : snapshots) {
+            const std::string l = e["label"].get<std::string>();
+            joint_series.emplace_back(e["time_s"].get<double>(), "joints_" + l + ".vtu");
+            wall_series.emplace_back(e["time_s"].get<double>(), "walls_" + l + ".vtu");
+            if (e["cracks"]["tension"].get<std::size_t>() + e["cracks"]["shear"].get<std::size_t>() > 0)
+                crack_series.emplace_back(e["time_s"].get<double>(), "cracks_" + l + ".vtu");
+        }
+        const auto write_series = [&](const char* series_name, std::vector<std::pair<double, std::string>> entries) {
+            if (entries.empty()) return;
+            PvdSeries p((dir / "vtk" / series_name).string());
+            const auto last = entries.back();
+            entries.pop_back();
+            p.restore(std::move(entries));
+            p.add(last.first, last.second);
+        };
+        write_series("joints.pvd", std::move(joint_series));
+        write_series("cracks.pvd", std::move(crack_series));
+        write_series("walls.pvd", std::move(wall_series));
+    };
+    auto snapshot = [&](const std::string& label) {
+        if (!c.vtk && label != "failure") return;
+        record_snapshot(label);
+        write_state_csv(label, nullptr, nullptr);
+        if (!c.vtk) return;
+        if (label != "failure") {
+            write_snapshot_files(label, nullptr, nullptr);
+            return;
+        }
+        // Just after failure: the balls carry the cone-core flag (found from the files just written, as
+        // `crushlab analyze` finds it).
+        cracks.flush();
+        const ConeCore cone = cone_core_from_files(o.out_dir, snapshots.back());
+        const std::vector<std::int32_t> flags(cone.member.begin(), cone.member.end());
+        write_snapshot_files(label, nullptr, &flags);
     };
 
     const char* name = lab_test_name(c.test.kind);
@@ -212,20 +284,10 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     history.flush();
     cracks.flush();
-    // Fragments of the final state; the final snapshot carries each ball's fragment.
-    const FragmentAnalysis fragments = find_fragments(sim.balls(), sim.joints());
-    snapshot("final", &fragments.ball_fragment);
-    {
-        std::string csv = "fragment,balls,mass_kg,centre_x_m,centre_y_m,centre_z_m,extent_x_m,extent_y_m,extent_z_m\n";
-        char line[320];
-        for (std::size_t k = 0; k < fragments.fragments.size(); ++k) {
-            const Fragment& f = fragments.fragments[k];
-            std::snprintf(line, sizeof line, "%zu,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, f.balls, f.mass_kg,
-                          f.centre_m.x, f.centre_m.y, f.centre_m.z, f.extent_m.x, f.extent_m.y, f.extent_m.z);
-            csv += line;
-        }
-        write_file_atomic((dir / "fragments.csv").string(), csv);
-    }
+    // The final state: recorded always (the analysis reads it back), then analysed, then written with each
+    // ball's fragment and cone-core flag.
+    record_snapshot("final");
+    write_state_csv("final", nullptr, nullptr);
     const double wall_s = elapsed_s();
 
     nlohmann::json j;
@@ -246,12 +308,6 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["threads"] = thread_count();
     j["cracks"] = {{"tension", sim.joint_counts().cracks_tension}, {"shear", sim.joint_counts().cracks_shear}};
     for (const auto& [key, value] : test.results()) j[key] = value;
-    constexpr double kFragmentThreshold = 0.01;  // a fragment counts with at least 1 % of the specimen's mass
-    j["fragments"] = {{"count", fragments.count_above(kFragmentThreshold)},
-                      {"threshold_mass_fraction", kFragmentThreshold},
-                      {"components", fragments.fragments.size()},
-                      {"largest_mass_fraction", fragments.mass_fraction(0)},
-                      {"second_mass_fraction", fragments.mass_fraction(1)}};
     nlohmann::json stages = nlohmann::json::array();
     for (const LabStage& s : test.stages())
         stages.push_back({{"label", s.label}, {"force_n", s.level_n}, {"reached", s.reached}, {"step", s.step},
@@ -268,6 +324,17 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
                     {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};
+    const RunAnalysis analysis = analyze_run_directory(o.out_dir, j);
+    // The final balls with their fragment; the cone core is marked in the failure snapshot it was found in.
+    write_balls_csv((dir / "snapshots" / "balls_final.csv").string(), sim.balls(), &analysis.ball_fragment);
+    if (c.vtk) write_snapshot_files("final", &analysis.ball_fragment, nullptr);
+    j["outputs"]["crack_history"] = "crack_history.csv";
+    if (!analysis.cone_core.empty()) j["outputs"]["cone_core"] = "cone_core.csv";
+    if (c.vtk) {
+        j["outputs"]["vtk_joints"] = "vtk/joints.pvd";
+        j["outputs"]["vtk_cracks"] = "vtk/cracks.pvd";
+        j["outputs"]["vtk_walls"] = "vtk/walls.pvd";
+    }
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
     std::error_code ec;
     fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work

@@ -1,7 +1,10 @@
 #include "io/crack_log.hpp"
 
 #include <charconv>
+#include <sstream>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace crushlab {
 namespace {
@@ -61,6 +64,41 @@ void CrackLogWriter::write(const std::vector<CrackEvent>& events, const CrackLoa
         out_ << line;
         ++rows_;
     }
+}
+
+std::vector<CrackRecord> read_crack_log(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "", "cannot be read (a lab-test run directory has cracks.csv)");
+    std::string line;
+    if (!std::getline(in, line) || line != CrackLogWriter::header())
+        throw InputError(path, 1, "", "is not a crack log (its header differs from crushlab's cracks.csv)");
+    std::vector<CrackRecord> out;
+    int number = 1;
+    while (std::getline(in, line)) {
+        ++number;
+        if (line.empty()) continue;
+        std::vector<std::string> cell;
+        std::stringstream row(line);
+        for (std::string c; std::getline(row, c, ',');) cell.push_back(c);
+        if (cell.size() != 19) throw InputError(path, number, "", "has " + std::to_string(cell.size()) + " cells, not 19");
+        try {
+            CrackRecord r;
+            r.step = std::stoull(cell[0]);
+            r.ball1 = std::stoull(cell[3]);
+            r.ball2 = std::stoull(cell[4]);
+            if (cell[6] != "tension" && cell[6] != "shear") throw std::invalid_argument(cell[6]);
+            r.shear = cell[6] == "shear";
+            r.position_m = {std::stod(cell[7]), std::stod(cell[8]), std::stod(cell[9])};
+            r.normal = {std::stod(cell[10]), std::stod(cell[11]), std::stod(cell[12])};
+            r.size_m = std::stod(cell[13]);
+            r.load_force_n = std::stod(cell[17]);
+            r.load_displacement_m = std::stod(cell[18]);
+            out.push_back(r);
+        } catch (const std::exception&) {
+            throw InputError(path, number, "", "has a malformed cell");
+        }
+    }
+    return out;
 }
 
 }  // namespace crushlab

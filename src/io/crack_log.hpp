@@ -34,4 +34,16 @@ private:
     std::size_t rows_ = 0;
 };
 
+/// One row of cracks.csv as read back (the analysis of a finished run directory).
+struct CrackRecord {
+    std::uint64_t step = 0;
+    std::uint64_t ball1 = 0, ball2 = 0;  ///< ids
+    bool shear = false;
+    Vec3 position_m, normal;
+    double size_m = 0, load_force_n = 0, load_displacement_m = 0;
+};
+
+/// Reads cracks.csv. Throws InputError naming the file and line of a malformed row.
+std::vector<CrackRecord> read_crack_log(const std::string& path);
+
 }  // namespace crushlab

@@ -19,17 +19,21 @@ void append_number(std::string& line, double v) {
 
 }  // namespace
 
-void write_balls_csv(const std::string& path, const BallStore& b, const std::vector<std::int32_t>* fragment) {
-    std::string text = "id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s";
-    text += fragment ? ",fragment\n" : "\n";
+void write_balls_csv(const std::string& path, const BallStore& b, const std::vector<std::int32_t>* fragment,
+                     const std::vector<std::int32_t>* cone_core) {
+    std::string text = "id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,mass_kg";
+    if (fragment) text += ",fragment";
+    if (cone_core) text += ",cone_core";
+    text += '\n';
     for (std::size_t i = 0; i < b.size(); ++i) {
         text += std::to_string(b.id[i]);
         for (double v : {b.position[i].x, b.position[i].y, b.position[i].z, b.radius[i], b.velocity[i].x,
-                         b.velocity[i].y, b.velocity[i].z}) {
+                         b.velocity[i].y, b.velocity[i].z, b.mass[i]}) {
             text += ',';
             append_number(text, v);
         }
         if (fragment) text += ',' + std::to_string((*fragment)[i]);
+        if (cone_core) text += ',' + std::to_string((*cone_core)[i]);
         text += '\n';
     }
     write_file_atomic(path, text);

@@ -19,9 +19,10 @@ void cut_stream_back(const std::string& path, const StreamPosition& at);
 class BallStore;
 
 /// Writes a table of the balls (rename-atomic): id, x_m, y_m, z_m, radius_m, velocity components
-/// vx/vy/vz_m_per_s, and with fragment a fragment column (-1: none). For the plotting tools, which read
+/// vx/vy/vz_m_per_s, mass_kg, and with fragment a fragment column (-1: none), with cone_core a cone_core column. For the plotting tools, which read
 /// CSV and JSON only.
-void write_balls_csv(const std::string& path, const BallStore& balls, const std::vector<std::int32_t>* fragment = nullptr);
+void write_balls_csv(const std::string& path, const BallStore& balls, const std::vector<std::int32_t>* fragment = nullptr,
+                     const std::vector<std::int32_t>* cone_core = nullptr);
 
 class CsvWriter {
 public:

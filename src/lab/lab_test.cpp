@@ -250,8 +250,13 @@ void LabTest::step(Simulation& sim) {
     take_sample(sim);
     check_physics(sim);
     if (done_) return;
-    if (!rule_.fired() && rule_.update(force, tension_ + shear_ > 0)) drop_travel_m_ = travel;
-    if (rule_.fired()) {
+    bool just_failed = false;
+    if (!rule_.fired() && rule_.update(force, tension_ + shear_ > 0)) {
+        drop_travel_m_ = travel;
+        just_failed = spec_.kind == LabTestKind::BallPlane;
+        if (just_failed) snapshot_ = "failure";  // the state just after failure (the cone core); the split checks start next sample
+    }
+    if (rule_.fired() && !just_failed) {
         if (spec_.kind != LabTestKind::BallPlane) {
             done_ = true;
             stop_reason_ = "post_peak";

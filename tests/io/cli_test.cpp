@@ -162,6 +162,101 @@ TEST_F(Cli, GenesisWithABadKeyExitsTwoAndWritesNothing) {
     EXPECT_FALSE(fs::exists(dir_ / "x.clb"));
 }
 
+/// Lines of a file, without the header.
+std::size_t data_rows(const fs::path& p) {
+    const std::string s = slurp(p);
+    return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')) - 1;
+}
+
+/// Every VTK series of a ball–plane run directory read by VTK itself (python3-vtk9) with the counts the
+/// run's own tables give; then `crushlab analyze` rebuilds the analysis outputs and summary objects it
+/// wrote, byte for byte, touching nothing else.
+void expect_readable_vtk_and_reproducible_analysis(const fs::path& out) {
+    const std::string summary = slurp(out / "summary.json");
+    const auto number_after = [&](const std::string& text, const std::string& key, std::size_t from = 0) {
+        const auto at = text.find("\"" + key + "\": ", from);
+        return at == std::string::npos ? -1.0 : std::stod(text.substr(at + key.size() + 4));
+    };
+    const auto balls = static_cast<std::size_t>(number_after(summary, "balls"));
+    if (std::system("/usr/bin/python3 -c 'import vtk' 2>/dev/null") != 0) {
+        ADD_FAILURE() << "python3-vtk9 is missing (tools/install-deps.sh installs it): the VTK files are not checked";
+    } else {
+        const fs::path listing = out.parent_path() / "vtk_listing.txt";
+        ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(CRUSHLAB_SOURCE_DIR) + "/tests/io/check_vtk.py " + out.string() +
+                               " > " + listing.string()).c_str()), 0) << slurp(listing);
+        std::istringstream in(slurp(listing));
+        std::string series, file, arrays;
+        std::size_t points = 0, cells = 0, files = 0;
+        while (in >> series >> file >> points >> cells >> arrays) {
+            ++files;
+            if (series == "balls.pvd") {
+                EXPECT_EQ(points, balls) << file;
+                EXPECT_EQ(cells, balls) << file;
+                EXPECT_NE(arrays.find("velocity_m_per_s"), std::string::npos) << file;
+                if (file == "balls_final.vtu") {
+                    EXPECT_NE(arrays.find("fragment_id"), std::string::npos);
+                }
+                if (file == "balls_failure.vtu") {
+                    EXPECT_NE(arrays.find("cone_core"), std::string::npos);
+                }
+            } else if (series == "joints.pvd") {
+                EXPECT_EQ(points, balls) << file;
+                if (file == "joints_final.vtu") {
+                    EXPECT_EQ(cells, data_rows(out / "snapshots" / "joints_final.csv"));
+                }
+                EXPECT_NE(arrays.find("bonded_elements"), std::string::npos) << file;
+            } else if (series == "cracks.pvd") {
+                EXPECT_EQ(points, cells) << file;
+                if (file == "cracks_final.vtu") {
+                    EXPECT_EQ(points, data_rows(out / "cracks.csv"));
+                }
+                EXPECT_NE(arrays.find("mode"), std::string::npos) << file;
+            } else if (series == "walls.pvd") {
+                EXPECT_EQ(cells, 2u) << file;  // the two plates
+                EXPECT_EQ(points, 8u) << file;
+            } else {
+                ADD_FAILURE() << "unexpected series " << series;
+            }
+        }
+        EXPECT_GE(files, 7u) << slurp(listing);  // balls, joints, walls at the start and the end, cracks at the end at least
+    }
+    // The analysis outputs and the run's summary, then again from the files alone.
+    const std::string fragments = slurp(out / "fragments.csv"), history = slurp(out / "crack_history.csv");
+    const std::string cone = slurp(out / "cone_core.csv");
+    ASSERT_GT(history.size(), 50u);
+    EXPECT_NE(summary.find("\"cone_core\""), std::string::npos);
+    EXPECT_NE(summary.find("\"crack_statistics\""), std::string::npos);
+    // The last crack_history row holds every crack of the run.
+    const std::string last = history.substr(history.rfind('\n', history.size() - 2) + 1);
+    const std::size_t total = data_rows(out / "cracks.csv");
+    const auto c3 = last.find(',', last.find(',', last.find(',') + 1) + 1);
+    const std::size_t tension = std::stoul(last.substr(c3 + 1)), shear = std::stoul(last.substr(last.rfind(',') + 1));
+    EXPECT_EQ(tension + shear, total);
+    fs::remove(out / "fragments.csv");
+    fs::remove(out / "crack_history.csv");
+    fs::remove(out / "cone_core.csv");
+    {
+        // A summary whose analysis objects are gone (everything else as the run wrote it).
+        std::string stripped = summary;
+        for (const char* key : {"\"fragments\": {", "\"cone_core\": {"}) {
+            const auto at = stripped.find(key);
+            ASSERT_NE(at, std::string::npos) << key;
+            stripped.replace(at + std::string(key).size() - 1, stripped.find('}', at) - (at + std::string(key).size() - 1) + 1, "{}");
+        }
+        std::ofstream(out / "summary.json") << stripped;
+    }
+    const Result again = crushlab("analyze " + out.string() + " --quiet", out.parent_path());
+    ASSERT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(slurp(out / "fragments.csv"), fragments);
+    EXPECT_EQ(slurp(out / "crack_history.csv"), history);
+    EXPECT_EQ(slurp(out / "cone_core.csv"), cone);
+    EXPECT_EQ(slurp(out / "summary.json"), summary);
+    fs::create_directories(out.parent_path() / "not_a_run");
+    const Result refused = crushlab("analyze " + (out.parent_path() / "not_a_run").string(), out.parent_path());
+    EXPECT_EQ(refused.status, 2);
+    EXPECT_NE(refused.err.find("summary.json"), std::string::npos) << refused.err;
+}
+
 TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     // An 8 mm sphere crushed at 0.2 m/s: genesis on the first run, the cache on the second.
     const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n" + kGenesis);
@@ -199,7 +294,8 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     }
     // The snapshot tables the sections are drawn from: one row per ball, the final one with fragments.
     const std::string final_csv = slurp(out / "snapshots" / "balls_final.csv");
-    EXPECT_EQ(final_csv.rfind("id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,fragment\n", 0), 0u);
+    EXPECT_EQ(final_csv.rfind("id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,mass_kg,fragment\n", 0), 0u);
+    expect_readable_vtk_and_reproducible_analysis(out);
     fs::create_directories(dir_ / "empty");
     const int bad = std::system((plot + (dir_ / "empty").string() + " 2>" + plot_err).c_str());
     EXPECT_EQ(WIFEXITED(bad) ? WEXITSTATUS(bad) : -1, 2);
