@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/calibrate.hpp"
 #include "core/error.hpp"
 
 namespace crushlab {
@@ -176,9 +177,13 @@ TEST(Examples, EveryExampleCaseIsValid) {
         if (entry.path().extension() != ".toml") continue;
         const std::string path = entry.path().string();
         const std::string text = read_file(path);
-        const bool lab = is_lab_case_text(text);
-        const bool genesis = !lab && text.find("\n[genesis]") != std::string::npos;
-        EXPECT_NO_THROW(lab ? (void)load_lab_case(path) : genesis ? (void)load_genesis_case(path) : (void)load_case(path))
+        const bool calibration = text.find("\n[[factor]]") != std::string::npos;
+        const bool lab = !calibration && is_lab_case_text(text);
+        const bool genesis = !lab && !calibration && text.find("\n[genesis]") != std::string::npos;
+        EXPECT_NO_THROW(calibration ? (void)parse_calibration(text, path)
+                        : lab       ? (void)load_lab_case(path)
+                        : genesis   ? (void)load_genesis_case(path)
+                                    : (void)load_case(path))
             << path;
         ++cases;
     }
