@@ -105,7 +105,7 @@ target_include_directories(crushlab_lib PUBLIC src)
 
 target_compile_definitions(crushlab_lib PUBLIC CRUSHLAB_VERSION="${PROJECT_VERSION}")
 # Where `crushlab paper` finds tools/plot_lab.py (plots are skipped when it is not there).
-set_source_files_properties(src/app/paper.cpp src/app/calibrate.cpp src/app/analyze.cpp PROPERTIES COMPILE_DEFINITIONS CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(src/app/analyze.cpp PROPERTIES COMPILE_DEFINITIONS CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(crushlab_lib PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 
 add_executable(crushlab src/app/main.cpp)

@@ -59,20 +59,20 @@ def main():
     n = len(responses)
 
     # The F values with the critical F (Figure 10 of the paper).
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.8), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 4.0), squeeze=False)
     for ax, r in zip(axes[0], responses):
         name = RESPONSES.get(r["response"], (r["response"], 1, ""))[0]
         labels = [factor_label(f["factor"])[0] for f in r["factors"]]
         values = [f["f"] if f["f"] is not None else 0.0 for f in r["factors"]]
         colours = ["tab:red" if f["significant"] else "tab:gray" for f in r["factors"]]
         ax.bar(labels, values, color=colours)
+        title = name
         if r["f_critical"] is not None:
-            ax.axhline(r["f_critical"], color="k", ls="--", lw=1,
-                       label="critical F = %.2f (α = %g)" % (r["f_critical"], r["alpha"]))
-            ax.legend(fontsize=8, loc="upper right")
+            ax.axhline(r["f_critical"], color="k", ls="--", lw=1)
+            title += "\n(dashed: critical F = %.2f at α = %g)" % (r["f_critical"], r["alpha"])
         if max(values + [1.0]) / max(min([v for v in values if v > 0] + [1.0]), 1e-12) > 100:
             ax.set_yscale("log")
-        ax.set_title(name, fontsize=10)
+        ax.set_title(title, fontsize=9)
         ax.set_ylabel("F value")
         ax.set_xlabel("factor (red: significant)")
     fig.suptitle("ANOVA of the calibration: %d runs × %d seed(s)" % (a["runs"], a["seeds"]), fontsize=11)

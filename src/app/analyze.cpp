@@ -216,14 +216,16 @@ RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& s
     return out;
 }
 
-bool plot_lab_runs(const std::vector<std::string>& dirs, bool progress) {
-    const fs::path script = fs::path(CRUSHLAB_SOURCE_DIR) / "tools" / "plot_lab.py";
+bool run_plot_script(const std::string& script_name, const std::vector<std::string>& args, bool progress) {
+    const fs::path script = fs::path(CRUSHLAB_SOURCE_DIR) / "tools" / script_name;
     if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) return false;
     std::string cmd = "/usr/bin/python3 '" + script.string() + "'";
-    for (const auto& d : dirs) cmd += " '" + d + "'";
+    for (const auto& a : args) cmd += " '" + a + "'";
     cmd += progress ? "" : " 2>/dev/null";
     return std::system(cmd.c_str()) == 0;
 }
+
+bool plot_lab_runs(const std::vector<std::string>& dirs, bool progress) { return run_plot_script("plot_lab.py", dirs, progress); }
 
 void analyze_command(const std::string& dir, bool progress) {
     const fs::path summary_path = fs::path(dir) / "summary.json";

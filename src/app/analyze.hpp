@@ -48,6 +48,10 @@ RunAnalysis analyze_run_directory(const std::string& dir, nlohmann::json& summar
 /// and the plots of tools/plot_lab.py.
 void analyze_command(const std::string& dir, bool progress);
 
+/// Runs tools/<script_name> with args under /usr/bin/python3 (matplotlib); false when the source tree's
+/// script or the interpreter is missing or it failed.
+bool run_plot_script(const std::string& script_name, const std::vector<std::string>& args, bool progress);
+
 /// Runs tools/plot_lab.py on the run directories (matplotlib under /usr/bin/python3); false when the
 /// script or matplotlib is missing or it failed.
 bool plot_lab_runs(const std::vector<std::string>& dirs, bool progress);

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/analyze.hpp"
 #include "app/embedded.hpp"
 #include "app/paper.hpp"
 #include "app/progress.hpp"
@@ -501,13 +502,8 @@ void prepare_output(const std::string& dir, ExistingRun policy, const std::strin
 }
 
 void make_plots(const std::string& dir, bool progress) {
-    const fs::path script = fs::path(CRUSHLAB_SOURCE_DIR) / "tools" / "plot_calibration.py";
-    bool ok = false;
-    if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-        const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir + "'" + (progress ? "" : " 2>/dev/null");
-        ok = std::system(cmd.c_str()) == 0;
-    }
-    if (!ok && progress) std::fprintf(stderr, "crushlab: no plots (tools/plot_calibration.py or matplotlib missing)\n");
+    if (!run_plot_script("plot_calibration.py", {dir}, progress) && progress)
+        std::fprintf(stderr, "crushlab: no plots (tools/plot_calibration.py or matplotlib missing)\n");
 }
 
 RunsTable empty_table(const CalibrationSpec& c) {
@@ -652,8 +648,32 @@ int fit_command(const FitOptions& o) {
         targets.push_back({c.target_keys[k], c.target_values[k], c.tolerances[k], c.absolute[k]});
     // Design runs to start from: their regression gives the first Jacobian, their best row the start.
     std::vector<FitSample> design;
+    // The seed scatter the design measured, per target: the mean over its runs of the standard deviation
+    // across seeds (relative to the run's mean for relative targets). No tolerance is tighter than twice it.
+    std::vector<double> design_scatter(targets.size(), 0.0);
     if (!o.design_dir.empty()) {
         const RunsTable t = read_runs_csv((fs::path(o.design_dir) / "runs.csv").string());
+        for (std::size_t k = 0; k < targets.size(); ++k) {
+            const auto it = std::find(t.responses.begin(), t.responses.end(), targets[k].response);
+            if (it == t.responses.end()) continue;
+            const std::size_t col = static_cast<std::size_t>(it - t.responses.begin());
+            std::map<int, std::vector<double>> by_run;
+            for (const auto& row : t.rows)
+                if (row.status == "complete" && std::isfinite(row.response[col])) by_run[row.run].push_back(row.response[col]);
+            double sum = 0;
+            std::size_t runs = 0;
+            for (const auto& [run, v] : by_run) {
+                if (v.size() < 2) continue;
+                double m = 0, s2 = 0;
+                for (double x : v) m += x;
+                m /= static_cast<double>(v.size());
+                for (double x : v) s2 += (x - m) * (x - m);
+                const double sd_run = std::sqrt(s2 / static_cast<double>(v.size() - 1));
+                sum += targets[k].absolute ? sd_run : sd_run / std::abs(m);
+                ++runs;
+            }
+            if (runs) design_scatter[k] = sum / static_cast<double>(runs);
+        }
         // One sample per run: the mean over its complete seeds (as the fit's own points are seed means).
         std::map<int, std::pair<FitSample, int>> by_run;
         for (const auto& row : t.rows) {
@@ -767,7 +787,17 @@ int fit_command(const FitOptions& o) {
         if (o.progress) std::fprintf(stderr, "fit: starting from %zu design runs (%s Jacobian), best worst-error %.2f\n", design.size(),
                                      jac.empty() ? "finite-difference" : "regression", w);
     }
-    FitResult r = fit_parameters(params, targets, evaluate, settings, jac, start, observe);
+    std::vector<FitTarget> iteration_targets = targets;
+    for (std::size_t t = 0; t < targets.size(); ++t)
+        iteration_targets[t].tolerance = std::max(targets[t].tolerance, 2 * design_scatter[t]);
+    if (o.progress && !o.design_dir.empty()) {
+        std::fprintf(stderr, "fit: tolerances (the larger of the asked one and twice the design's seed scatter):");
+        for (const auto& t : iteration_targets)
+            std::fprintf(stderr, " %s %s%.3g%s", t.response.c_str(), t.absolute ? "±" : "", t.absolute ? t.tolerance : 100 * t.tolerance,
+                         t.absolute ? "" : " %");
+        std::fprintf(stderr, "\n");
+    }
+    FitResult r = fit_parameters(params, iteration_targets, evaluate, settings, jac, start, observe);
 
     // Confirmation over several seeds: the seed mean within the tolerance, widened to twice the scatter.
     std::vector<FitTarget> widened = targets;
@@ -781,7 +811,7 @@ int fit_command(const FitOptions& o) {
         sd = scatter.front();
         for (std::size_t t = 0; t < targets.size(); ++t) {
             const double spread = targets[t].absolute ? 2 * sd[t] : 2 * sd[t] / std::abs(mean[t]);
-            widened[t].tolerance = std::max(targets[t].tolerance, spread);
+            widened[t].tolerance = std::max({targets[t].tolerance, spread, 2 * design_scatter[t]});
         }
         FitIteration it{counter, "confirmation", r.parameters, mean, fit_worst(widened, mean)};
         observe(it);
@@ -812,6 +842,7 @@ int fit_command(const FitOptions& o) {
     for (std::size_t t = 0; t < targets.size(); ++t) {
         j["responses"][targets[t].response] = {{"target", targets[t].value}, {"tolerance", widened[t].tolerance},
                                                {"tolerance_asked", targets[t].tolerance}, {"absolute", targets[t].absolute},
+                                               {"design_seed_scatter", design_scatter[t]},
                                                {"last_seed_run", r.responses[t]}};
         if (!mean.empty()) {
             j["responses"][targets[t].response]["seed_mean"] = mean[t];

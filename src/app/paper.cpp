@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/analyze.hpp"
 #include "app/embedded.hpp"
 #include "app/progress.hpp"
 #include "app/run_lab.hpp"
@@ -158,7 +159,8 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
         for (const char* name : kTests)
             r += std::string("\n### ") + name + "\n\n![" + name + ": load curve](" + name + "/plots/curve.png)\n![" + name +
                  ": cracks](" + name + "/plots/cracks.png)\n![" + name + ": cross-sections with the cracks by load stage](" +
-                 name + "/plots/sections.png)\n";
+                 name + "/plots/sections.png)\n" +
+                 (std::string(name) == "ball_plane" ? "![ball_plane: velocity just after failure, with the cone core](ball_plane/plots/velocity.png)\n" : "");
     }
     r += "\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
          "history.csv, cracks.csv, vtk/); the cases that ran: `cases/`.\n";
@@ -189,14 +191,9 @@ void paper_command(const PaperOptions& o) {
         summaries[test] = run_lab(c, lo);
     }
     // Plots by tools/plot_lab.py (matplotlib under /usr/bin/python3) when the source tree and it are there.
-    bool plots = false;
-    const fs::path script = fs::path(CRUSHLAB_SOURCE_DIR) / "tools" / "plot_lab.py";
-    if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-        std::string cmd = "/usr/bin/python3 '" + script.string() + "'";
-        for (const char* test : kTests) cmd += " '" + (dir / test).string() + "'";
-        cmd += o.progress ? "" : " 2>/dev/null";
-        plots = std::system(cmd.c_str()) == 0;
-    }
+    std::vector<std::string> runs;
+    for (const char* test : kTests) runs.push_back((dir / test).string());
+    const bool plots = plot_lab_runs(runs, o.progress);
     if (!plots && o.progress) std::fprintf(stderr, "crushlab paper: no plots (tools/plot_lab.py or matplotlib missing)\n");
     const nlohmann::json targets = nlohmann::json::parse(embedded_file("data/reference/targets.json"));
     write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick, plots));
