@@ -1,8 +1,11 @@
 #include "app/checkpoint.hpp"
 
 #include <csignal>
+#include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
@@ -32,6 +35,36 @@ BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, 
     const std::string k = r.string();
     if (k != kind) r.fail("it is the checkpoint of a " + k + " case, not of a " + kind + " case");
     return r;
+}
+
+RunStart check_run_directory(const std::string& out_dir, ExistingRun existing, bool progress) {
+    namespace fs = std::filesystem;
+    if (existing == ExistingRun::Replace || !fs::exists(out_dir) || fs::is_empty(out_dir)) return RunStart::Fresh;
+    if (prepare_run_directory(out_dir, existing)) {
+        if (progress) std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", out_dir.c_str());
+        return RunStart::Complete;
+    }
+    if (fs::exists(fs::path(out_dir) / kCheckpointFile)) return RunStart::Resume;
+    if (progress)
+        std::fprintf(stderr, "%s: incomplete and without a checkpoint, so the run restarts from the beginning\n", out_dir.c_str());
+    return RunStart::Fresh;
+}
+
+void prepare_fresh_run(const std::string& out_dir, ExistingRun existing) {
+    prepare_run_directory(out_dir, existing == ExistingRun::Resume ? ExistingRun::Replace : existing);
+}
+
+void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const std::string& kind, const std::string& case_path,
+                     const std::function<void(BinaryReader&)>& read) {
+    const std::string path = (std::filesystem::path(out_dir) / kCheckpointFile).string();
+    try {
+        const std::string bytes = read_file(path);  // the reader views these bytes
+        BinaryReader r = open_checkpoint(bytes, path, text_hash, kind, case_path);
+        read(r);
+        if (!r.done()) r.fail("it has data after its last section");
+    } catch (const std::exception& e) {
+        throw InputError(path, 0, "", std::string("cannot resume: ") + e.what() + "; give --force to start the run again");
+    }
 }
 
 SignalGuard::SignalGuard() {

@@ -4,9 +4,11 @@
 /// SIGINT/SIGTERM flag the run loops check between steps.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "io/binary_archive.hpp"
+#include "io/run_directory.hpp"
 
 namespace crushlab {
 
@@ -16,10 +18,26 @@ inline constexpr const char* kCheckpointFile = "checkpoint.clc";
 /// and writes it atomically. kind: "lab" or "run" (a checkpoint of one kind is refused by the other).
 void write_checkpoint_file(const std::string& path, std::uint64_t text_hash, const std::string& kind, const BinaryWriter& payload);
 
-/// Opens a checkpoint for reading past its header. Throws std::runtime_error saying what is wrong: not a
+/// Opens a checkpoint (bytes, which the reader views: keep them alive) for reading past its header. Throws std::runtime_error saying what is wrong: not a
 /// checkpoint, damaged, a newer version, another kind, or another case text (then give --force).
 BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, std::uint64_t text_hash,
                              const std::string& kind, const std::string& case_path);
+
+/// How a run begins in its directory.
+enum class RunStart { Complete, Resume, Fresh };
+
+/// Before any work: an occupied directory is refused (InputError) unless Replace or Resume; with Resume, a
+/// complete run has nothing to do, and a directory with a checkpoint resumes (else, said when progress,
+/// it starts again). Nothing is written yet.
+RunStart check_run_directory(const std::string& out_dir, ExistingRun existing, bool progress);
+
+/// Readies the directory of a run that starts from the beginning (an incomplete one is emptied).
+void prepare_fresh_run(const std::string& out_dir, ExistingRun existing);
+
+/// Opens out_dir's checkpoint and hands its reader to read (which must consume it all); any fault becomes
+/// an InputError naming the checkpoint and saying to give --force.
+void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const std::string& kind, const std::string& case_path,
+                     const std::function<void(BinaryReader&)>& read);
 
 /// Checkpoint cadence: every `every_s` of wall time (checked every 64 steps) and every `every_steps`.
 class CheckpointSchedule {

@@ -121,24 +121,15 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     const fs::path dir(o.out_dir);
     const fs::path checkpoint_path = dir / kCheckpointFile;
     // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
-    bool resuming = false;
-    if (o.existing != ExistingRun::Replace && fs::exists(dir) && !fs::is_empty(dir)) {
-        if (prepare_run_directory(o.out_dir, o.existing)) {
-            std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
-            return;
-        }
-        resuming = fs::exists(checkpoint_path);
-        if (!resuming)
-            std::fprintf(stderr, "%s: incomplete and without a checkpoint, so the run restarts from the beginning\n",
-                         o.out_dir.c_str());
-    }
+    const RunStart begin = check_run_directory(o.out_dir, o.existing, true);
+    if (begin == RunStart::Complete) return;
+    const bool resuming = begin == RunStart::Resume;
     StreamPosition history_at, cracks_at;
     std::vector<std::pair<double, std::string>> series;
     std::uint64_t snapshots = 0;
     double wall_before_s = 0.0;
     if (resuming) {
-        try {
-            BinaryReader r = open_checkpoint(read_file(checkpoint_path.string()), checkpoint_path.string(), c.text_hash, "run", c.path);
+        read_checkpoint(o.out_dir, c.text_hash, "run", c.path, [&](BinaryReader& r) {
             history_at = r.get<StreamPosition>();
             cracks_at = r.get<StreamPosition>();
             wall_before_s = r.get<double>();
@@ -146,15 +137,11 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
             series.resize(r.get<std::uint64_t>() & 0xffffff);
             for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
             sim.load_state(r);
-            if (!r.done()) r.fail("it has data after its last section");
-        } catch (const std::exception& e) {
-            throw InputError(checkpoint_path.string(), 0, "", std::string("cannot resume: ") + e.what() +
-                                                                 "; give --force to start the run again");
-        }
+        });
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
                      static_cast<unsigned long long>(sim.step_count()));
     } else {
-        prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
+        prepare_fresh_run(o.out_dir, o.existing);
     }
     fs::create_directories(dir / "vtk");
     // A previous summary would describe another run (or the interruption): remove it before this one goes on.
@@ -218,8 +205,6 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
                                       {"case", c.path}, {"step", s}, {"time_s", sim.time_s()}, {"wall_seconds", elapsed_s()},
                                       {"checkpoint", kCheckpointFile}, {"crushlab_version", CRUSHLAB_VERSION}};
             write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
-    std::error_code ec;
-    fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work
             throw RunInterrupted(sig, s);
         }
         if (schedule.due(s)) {

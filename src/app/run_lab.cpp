@@ -53,17 +53,9 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     const fs::path dir(o.out_dir);
     const fs::path checkpoint_path = dir / kCheckpointFile;
     // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
-    bool resuming = false;
-    if (o.existing != ExistingRun::Replace && fs::exists(dir) && !fs::is_empty(dir)) {
-        if (prepare_run_directory(o.out_dir, o.existing)) {
-            if (o.progress) std::fprintf(stderr, "%s: complete already (--resume), nothing to do\n", o.out_dir.c_str());
-            return nlohmann::json::parse(read_file((dir / "summary.json").string()));
-        }
-        resuming = fs::exists(checkpoint_path);
-        if (!resuming && o.progress)
-            std::fprintf(stderr, "%s: incomplete and without a checkpoint, so the run restarts from the beginning\n",
-                         o.out_dir.c_str());
-    }
+    const RunStart begin = check_run_directory(o.out_dir, o.existing, o.progress);
+    if (begin == RunStart::Complete) return nlohmann::json::parse(read_file((dir / "summary.json").string()));
+    const bool resuming = begin == RunStart::Resume;
     set_thread_count(o.threads);
     std::string source;
     Specimen specimen = lab_specimen(c, o.cache_dir, o.progress, source);
@@ -104,9 +96,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     std::vector<std::pair<double, std::string>> series;
     double wall_before_s = 0.0;
     if (resuming) {
-        try {
-            const std::string bytes = read_file(checkpoint_path.string());
-            BinaryReader r = open_checkpoint(bytes, checkpoint_path.string(), c.text_hash, "lab", c.path);
+        read_checkpoint(o.out_dir, c.text_hash, "lab", c.path, [&](BinaryReader& r) {
             history_at = r.get<StreamPosition>();
             cracks_at = r.get<StreamPosition>();
             wall_before_s = r.get<double>();
@@ -115,16 +105,12 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
             sim.load_state(r);
             test.load_state(r);
-            if (!r.done()) r.fail("it has data after its last section");
-        } catch (const std::exception& e) {
-            throw InputError(checkpoint_path.string(), 0, "", std::string("cannot resume: ") + e.what() +
-                                                                 "; give --force to start the run again");
-        }
+        });
         if (o.progress)
             std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
                          static_cast<unsigned long long>(sim.step_count()));
     } else {
-        prepare_run_directory(o.out_dir, o.existing == ExistingRun::Resume ? ExistingRun::Replace : o.existing);
+        prepare_fresh_run(o.out_dir, o.existing);
     }
     fs::create_directories(dir / "vtk");
     fs::create_directories(dir / "snapshots");

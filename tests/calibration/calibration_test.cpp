@@ -313,20 +313,9 @@ TEST(Fit, StopsAtTheBoundsWhenTheTargetIsOutOfReach) {
 // ---------------------------------------------------------------------------------------------------
 // The command line
 
-class CalibrateCli : public ::testing::Test {
+class CalibrateCli : public test::FolderTest {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("crushlab_calibrate_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path write(const std::string& name, const std::string& text) {
-        std::ofstream(dir_ / name) << text;
-        return dir_ / name;
-    }
-    fs::path dir_;
+    CalibrateCli() : FolderTest("crushlab_calibrate_") {}
 };
 
 /// A small calibration: L9, two factors on 12 x 6.5 mm Brazilian disks (a few seconds per run).

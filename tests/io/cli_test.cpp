@@ -23,18 +23,9 @@ using crushlab::test::crushlab;
 using crushlab::test::Result;
 using crushlab::test::slurp;
 
-class Cli : public ::testing::Test {
+class Cli : public crushlab::test::FolderTest {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("crushlab_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path write(const std::string& name, const std::string& text) {
-        std::ofstream(dir_ / name) << text;
-        return dir_ / name;
-    }
+    Cli() : FolderTest("crushlab_cli_") {}
     /// Starts `crushlab <common><dir_/run> --threads 1 --quiet`, sends sig once its first checkpoint is
     /// there, and returns its exit status (stderr in dir_/run.err).
     int stop_after_checkpoint(const std::string& common, const std::string& run, const char* sig) {
@@ -402,8 +393,10 @@ checkpoint_every_steps = 5000
     EXPECT_EQ(stop_after_checkpoint(common, "I", "INT"), 130);
     EXPECT_NE(slurp(dir_ / "I" / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
     EXPECT_NE(slurp(dir_ / "I.err").find("--resume"), std::string::npos) << slurp(dir_ / "I.err");
+    EXPECT_TRUE(fs::exists(dir_ / "I" / "checkpoint.clc"));
     const Result resumed_int = crushlab(common + (dir_ / "I").string() + " --threads 1 --resume", dir_);
     ASSERT_EQ(resumed_int.status, 0) << resumed_int.err;
+    EXPECT_NE(resumed_int.err.find("resuming from its checkpoint at step"), std::string::npos) << resumed_int.err;
     for (const char* run : {"K", "I"})
         for (const char* file : {"history.csv", "cracks.csv", "vtk/balls.pvd", "vtk/balls_000004.vtu"}) {
             const std::string want = slurp(dir_ / "A" / file);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 namespace crushlab::test {
@@ -29,5 +30,24 @@ inline Result crushlab(const std::string& args, const std::filesystem::path& dir
     const int raw = std::system(cmd.c_str());
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(err), slurp(out)};
 }
+
+/// A fixture with an empty folder of its own, <tmp>/<prefix><test name>, removed afterwards.
+class FolderTest : public ::testing::Test {
+protected:
+    explicit FolderTest(std::string prefix) : prefix_(std::move(prefix)) {}
+    void SetUp() override {
+        dir_ = std::filesystem::temp_directory_path() /
+               (prefix_ + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        std::filesystem::remove_all(dir_);
+        std::filesystem::create_directories(dir_);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+    std::filesystem::path write(const std::string& name, const std::string& text) {
+        std::ofstream(dir_ / name) << text;
+        return dir_ / name;
+    }
+    std::string prefix_;
+    std::filesystem::path dir_;
+};
 
 }  // namespace crushlab::test
