@@ -425,7 +425,11 @@ private:
         const pid_t pid = ::fork();
         if (pid < 0) throw std::runtime_error("cannot start a run: fork failed");
         if (pid == 0) {
-            ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // the calibration killed: its runs checkpoint and stop
+            // The inherited handlers would swallow a signal until exec: back to the defaults first, then
+            // ask for SIGTERM when the calibration dies (its runs checkpoint and stop).
+            ::signal(SIGINT, SIG_DFL);
+            ::signal(SIGTERM, SIG_DFL);
+            ::prctl(PR_SET_PDEATHSIG, SIGTERM);
             if (::getppid() != parent) ::_exit(143);
             const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
             if (fd >= 0) {

@@ -120,7 +120,9 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     namespace fs = std::filesystem;
     const fs::path dir(o.out_dir);
     const fs::path checkpoint_path = dir / kCheckpointFile;
-    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
+    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint. One process
+    // at a time: a second on the same directory waits (a calibration resumed while an old run finishes).
+    const RunDirectoryLock lock(o.out_dir);
     const RunStart begin = check_run_directory(o.out_dir, o.existing, true);
     if (begin == RunStart::Complete) return;
     const bool resuming = begin == RunStart::Resume;

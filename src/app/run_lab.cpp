@@ -52,7 +52,9 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     namespace fs = std::filesystem;
     const fs::path dir(o.out_dir);
     const fs::path checkpoint_path = dir / kCheckpointFile;
-    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
+    // Refuse an occupied directory before any work; on --resume, continue from its checkpoint. One process
+    // at a time: a second on the same directory waits (a calibration resumed while an old run finishes).
+    const RunDirectoryLock lock(o.out_dir);
     const RunStart begin = check_run_directory(o.out_dir, o.existing, o.progress);
     if (begin == RunStart::Complete) return nlohmann::json::parse(read_file((dir / "summary.json").string()));
     const bool resuming = begin == RunStart::Resume;

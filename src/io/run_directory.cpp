@@ -1,5 +1,11 @@
 #include "io/run_directory.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cstdio>
+
 #include "core/error.hpp"
 
 #include <cstdio>
@@ -48,6 +54,22 @@ void make_run_directory(const std::string& path) {
     if (ec) throw std::runtime_error("cannot create run directory " + path + ": " + ec.message());
 }
 
+RunDirectoryLock::RunDirectoryLock(const std::string& path) : path_(path) {
+    created_ = !std::filesystem::exists(path);
+    make_run_directory(path);
+    fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error("cannot open run directory " + path);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    std::fprintf(stderr, "%s: another crushlab process is using it; waiting for it to finish\n", path.c_str());
+    if (::flock(fd_, LOCK_EX) != 0) throw std::runtime_error("cannot lock run directory " + path);
+}
+
+RunDirectoryLock::~RunDirectoryLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+    std::error_code ec;
+    if (created_ && std::filesystem::is_empty(path_, ec)) std::filesystem::remove(path_, ec);  // a refused start leaves nothing
+}
+
 bool prepare_run_directory(const std::string& path, ExistingRun policy) {
     namespace fs = std::filesystem;
     const fs::path dir(path);
@@ -66,8 +88,11 @@ bool prepare_run_directory(const std::string& path, ExistingRun policy) {
                 throw InputError(path, 0, "--out",
                                  "is not a crushlab run directory (no .crushlab-run or summary.json): refusing to "
                                  "replace it with --force");
-            fs::remove_all(dir, ec);
-            if (ec) throw std::runtime_error("cannot remove " + path + ": " + ec.message());
+            // Emptied, not removed: the folder itself (and a lock held on it) stays.
+            for (const auto& entry : fs::directory_iterator(dir, ec)) {
+                fs::remove_all(entry.path(), ec);
+                if (ec) throw std::runtime_error("cannot remove " + entry.path().string() + ": " + ec.message());
+            }
         } else {
             const fs::path summary = dir / "summary.json";
             if (fs::exists(summary)) {

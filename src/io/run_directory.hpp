@@ -14,6 +14,23 @@ std::string read_file(const std::string& path);
 /// Creates the run directory (and parents) if needed. Throws std::runtime_error on failure.
 void make_run_directory(const std::string& path);
 
+/// An exclusive lock on a run directory (created if needed) for as long as it lives: a second crushlab
+/// process on the same directory waits for the first to finish (and says so). A directory it made and
+/// that is still empty when it goes is removed again. Throws std::runtime_error
+/// when the directory cannot be made or locked.
+class RunDirectoryLock {
+public:
+    explicit RunDirectoryLock(const std::string& path);
+    ~RunDirectoryLock();
+    RunDirectoryLock(const RunDirectoryLock&) = delete;
+    RunDirectoryLock& operator=(const RunDirectoryLock&) = delete;
+
+private:
+    std::string path_;
+    bool created_ = false;
+    int fd_ = -1;
+};
+
 /// What to do with a run directory that already has content.
 enum class ExistingRun { Refuse, Replace, Resume };
 

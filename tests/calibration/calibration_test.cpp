@@ -407,7 +407,7 @@ TEST_F(CalibrateCli, AKilledCalibrationResumesToTheSameRunsTable) {
     ASSERT_LT(rows(), 9) << "the calibration finished before it could be killed";
 
     const auto resumed = test::crushlab("calibrate " + f.string() + " --out " + cut.string() + " --resume --quiet" + cache, dir_);
-    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    ASSERT_EQ(resumed.status, 0) << resumed.err << test::slurp(cut / "runs.csv");
     EXPECT_EQ(without_wall_time(cut / "runs.csv"), without_wall_time(dir_ / "whole" / "runs.csv"));
     EXPECT_EQ(test::slurp(cut / "anova_tensile_strength_pa.csv"), test::slurp(dir_ / "whole" / "anova_tensile_strength_pa.csv"));
     // A resumed calibration with an edited file is refused.

@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
+#include <chrono>
+#include <thread>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +16,7 @@
 
 #include <sys/wait.h>
 
+#include "io/run_directory.hpp"
 #include "support/command.hpp"
 #include "support/paper_material.hpp"
 
@@ -37,7 +42,6 @@ protected:
         EXPECT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
         return std::stoi(slurp(dir_ / (run + ".rc")));
     }
-    fs::path dir_;
 };
 
 const char* kCase = R"([simulation]
@@ -405,6 +409,27 @@ checkpoint_every_steps = 5000
         }
     const std::string breaks = slurp(dir_ / "A" / "cracks.csv");
     EXPECT_GT(std::count(breaks.begin(), breaks.end(), '\n'), 100);
+}
+
+TEST_F(Cli, ASecondProcessOnARunDirectoryWaitsForTheFirst) {
+    const fs::path c = write("case.toml", kCase);
+    const fs::path out = dir_ / "run";
+    std::optional<crushlab::RunDirectoryLock> held(std::in_place, out.string());  // as a run in progress holds it
+    const std::string cmd = std::string(CRUSHLAB_EXE) + " run " + c.string() + " --out " + out.string() + " --resume --quiet 2>" +
+                            (dir_ / "second.err").string() + " & echo $!";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    int pid = 0;
+    ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
+    ::pclose(p);
+    for (int i = 0; i < 200 && slurp(dir_ / "second.err").find("waiting") == std::string::npos; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    EXPECT_NE(slurp(dir_ / "second.err").find("another crushlab process is using it"), std::string::npos) << slurp(dir_ / "second.err");
+    EXPECT_FALSE(fs::exists(out / "summary.json"));  // it waits, and writes nothing meanwhile
+    held.reset();
+    for (int i = 0; i < 2000 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    EXPECT_NE(::kill(pid, 0), 0) << "the second run did not end once the lock was released";
+    EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"complete\""), std::string::npos);
 }
 
 TEST_F(Cli, AnUnstableRunStopsWithExitThreeAndSaysWhy) {
