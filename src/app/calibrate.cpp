@@ -154,6 +154,8 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
         if (base_file.count(t)) {
             fs::path p(base_file[t]);
             if (p.is_relative()) p = fs::path(path).parent_path() / p;
+            if (!fs::is_regular_file(p))
+                throw InputError(path, 0, "base." + t, p.string() + " is not a case file (no such regular file)");
             base = read_file(p.string());
             c.base_name[t] = p.string();
         } else {
