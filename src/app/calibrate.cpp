@@ -296,6 +296,7 @@ public:
         set_number(b, "genesis.seed", static_cast<double>(t.seed), true);
         if (!b.get_as<toml::table>("output")) b.insert("output", toml::table{});
         b.get_as<toml::table>("output")->insert_or_assign("vtk", false);
+        b.get_as<toml::table>("output")->insert_or_assign("plots", false);
         if (reuse_) {
             // The seed's packed, bonded specimen, with this run's material.
             b.erase("genesis");

@@ -180,7 +180,8 @@ void paper_command(const PaperOptions& o) {
         const std::string text = paper_case_text(test, o.quick);
         const std::string case_path = (dir / "cases" / (std::string(test) + ".toml")).string();
         write_file_atomic(case_path, text);
-        const LabCase c = parse_lab_case(text, case_path);
+        LabCase c = parse_lab_case(text, case_path);
+        c.plots = false;  // drawn for all three at the end
         LabRunOptions lo;
         lo.out_dir = (dir / test).string();
         lo.threads = o.threads;

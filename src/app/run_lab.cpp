@@ -326,12 +326,14 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
     std::error_code ec;
     fs::remove(checkpoint_path, ec);  // the run is complete: its checkpoint has done its work
+    const bool plotted = c.plots && plot_lab_runs({o.out_dir}, o.progress);
     if (o.progress)
         std::fprintf(stderr, "done (%s): %llu steps in %s, %.3g ball-steps/s; %zu tension and %zu shear cracks. "
-                             "Results in %s\n",
+                             "Results in %s%s\n",
                      test.stop_reason().c_str(), static_cast<unsigned long long>(sim.step_count()),
                      format_duration(wall_s).c_str(), j["ball_steps_per_second"].get<double>(),
-                     sim.joint_counts().cracks_tension, sim.joint_counts().cracks_shear, o.out_dir.c_str());
+                     sim.joint_counts().cracks_tension, sim.joint_counts().cracks_shear, o.out_dir.c_str(),
+                     plotted ? " (pictures in plots/)" : c.plots ? " (no pictures: tools/plot_lab.py or matplotlib missing)" : "");
     return j;
 }
 

@@ -59,6 +59,7 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     if (const toml::table* out = top.table("output")) {
         TableReader q(*out, path, "output");
         c.vtk = q.boolean_or("vtk", true);
+        c.plots = q.boolean_or("plots", true);
         c.checkpoint_every_s = q.number_or("checkpoint_every_s", 300.0, Range::non_negative());
         c.checkpoint_every_steps = static_cast<std::uint64_t>(q.integer_or("checkpoint_every_steps", 0, 0, std::int64_t{1} << 62));
         q.finish();

@@ -33,6 +33,7 @@ struct LabCase {
     std::optional<GenesisSpec> genesis;  ///< else: the specimen is built (once, then cached) from this
     MaterialOverride material;         ///< with specimen_file: replaces the stored material's values
     bool vtk = true;                   ///< ball snapshots at the stages and at the end
+    bool plots = true;                 ///< the PNGs of tools/plot_lab.py when the run ends (if matplotlib is there)
     double checkpoint_every_s = 300.0;  ///< wall time between checkpoints [s]; 0: none (but on a signal)
     std::uint64_t checkpoint_every_steps = 0;  ///< also every this many steps; 0: not by steps
     std::uint64_t text_hash = 0;       ///< FNV-1a of the case text (a checkpoint belongs to one case)
