@@ -139,6 +139,17 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
              fmt("%.1f %%", 100.0 * f["second_mass_fraction"].get<double>()) +
              "; the paper: the sphere splits into two main pieces).\n";
     }
+    if (bp.contains("cone_core")) {
+        const nlohmann::json& cc = bp["cone_core"];
+        if (cc.value("found", false))
+            r += "\nCone core just after failure (kinematic, docs/lab-tests.md): " + std::to_string(cc["balls"].get<std::size_t>()) +
+                 " balls, " + fmt("%.1f mm", 1e3 * cc["diameter_m"].get<double>()) + " across and " +
+                 fmt("%.1f mm", 1e3 * cc["depth_m"].get<double>()) + " deep, apex " + fmt("%.0f°", cc["apex_angle_deg"].get<double>()) +
+                 ", " + fmt("%.0f %%", 100.0 * cc["boundary_shear_share"].get<double>()) +
+                 " of its boundary cracks in shear (the experiment on the 50 mm sphere: about 11 mm across and 12 mm deep).\n";
+        else
+            r += "\nNo cone core found just after failure: " + cc.value("note", std::string()) + ".\n";
+    }
     if (bp.contains("stages")) {
         r += "\n### Load stages\n\n| stage | force | reached | displacement | tension cracks | shear cracks |\n|---|---|---|---|---|---|\n";
         for (const nlohmann::json& st : bp["stages"])

@@ -276,7 +276,7 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     // The cross-sections: the three peak-fraction stages and the state after failure (the paper's force
     // levels are above this small sphere's peak), three panels of 4.2 in a row: 1386 × 968 pixels.
     for (const auto& [png, width, height] : {std::tuple{"curve.png", 770u, 495u}, std::tuple{"cracks.png", 770u, 495u},
-                                             std::tuple{"sections.png", 1386u, 968u}}) {
+                                             std::tuple{"sections.png", 1386u, 968u}, std::tuple{"velocity.png", 704u, 704u}}) {
         const std::string bytes = slurp(out / "plots" / png);
         ASSERT_GT(bytes.size(), 24u) << png;
         EXPECT_EQ(bytes.substr(1, 3), "PNG");
