@@ -90,7 +90,10 @@ add_library(crushlab_lib
   src/calibration/runs_table.cpp
   src/calibration/runs_anova.cpp
   src/calibration/fit.cpp
+  src/app/calibration_file.cpp
+  src/app/calibration_runner.cpp
   src/app/calibrate.cpp
+  src/app/fit_command.cpp
   src/app/checkpoint.cpp
   src/app/analyze.cpp
   src/app/run_case.cpp

@@ -101,8 +101,8 @@ std::vector<double> l27_responses(const OrthogonalArray& a) {
 }
 
 TEST(Anova, AgreesWithLeastSquaresOnDummyCodedFactorsAndScipysFDistribution) {
-    if (std::system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null") != 0)
-        GTEST_SKIP() << "/usr/bin/python3 with numpy and scipy is needed (tools/install-deps.sh installs python3-scipy)";
+    ASSERT_EQ(std::system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null"), 0)
+        << "/usr/bin/python3 with numpy and scipy is needed: tools/install-deps.sh installs python3-scipy";
     const OrthogonalArray a = orthogonal_array("L27");
     const std::vector<double> y = l27_responses(a);
     const std::vector<std::string> names{"A", "B", "C", "D", "E", "F"};
