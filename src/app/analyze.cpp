@@ -106,9 +106,12 @@ SnapshotState load_snapshot_state(const std::string& dir_name, const std::string
     return st;
 }
 
-ConeCore cone_core_from_files(const std::string& dir_name, const nlohmann::json& snapshot) {
+namespace {
+
+/// The cone core of a snapshot already read, with the run's cracks (those up to its step count).
+ConeCore cone_core_of(const std::string& dir_name, const nlohmann::json& snapshot, const SnapshotState& st,
+                      const std::vector<CrackRecord>& cracks) {
     const std::string label = snapshot.at("label").get<std::string>();
-    const SnapshotState st = load_snapshot_state(dir_name, label);
     if (!snapshot.contains("walls") || !snapshot["walls"].contains("top"))
         throw InputError((fs::path(dir_name) / "summary.json").string(), 0, "outputs.snapshots", "the " + label +
                                                                                                     " snapshot has no top plate");
@@ -119,7 +122,7 @@ ConeCore cone_core_from_files(const std::string& dir_name, const nlohmann::json&
     in.radius_m = st.balls.radius;
     in.velocity_m_per_s = st.balls.velocity;
     in.intact_joints = st.intact;
-    for (const CrackRecord& c : read_crack_log((fs::path(dir_name) / "cracks.csv").string())) {
+    for (const CrackRecord& c : cracks) {
         if (c.step > step) break;
         const auto a = st.index.find(c.ball1), d = st.index.find(c.ball2);
         if (a != st.index.end() && d != st.index.end()) in.cracks.push_back({a->second, d->second, c.shear});
@@ -129,6 +132,13 @@ ConeCore cone_core_from_files(const std::string& dir_name, const nlohmann::json&
     in.plate_velocity_m_per_s = vec(top.at("velocity_m_per_s"));
     in.velocity_fraction = kConeVelocityFraction;
     return find_cone_core(in);
+}
+
+}  // namespace
+
+ConeCore cone_core_from_files(const std::string& dir_name, const nlohmann::json& snapshot) {
+    return cone_core_of(dir_name, snapshot, load_snapshot_state(dir_name, snapshot.at("label").get<std::string>()),
+                        read_crack_log((fs::path(dir_name) / "cracks.csv").string()));
 }
 
 RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& summary) {
@@ -191,9 +201,9 @@ RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& s
         summary["cone_core"] = {{"found", false}, {"note", "the run has no failure snapshot (it stopped before the drop)"}};
         return out;
     }
-    const ConeCore cone = cone_core_from_files(dir_name, *failure);
-    out.cone_core.assign(cone.member.begin(), cone.member.end());
     const SnapshotState at_failure = load_snapshot_state(dir_name, "failure");
+    const ConeCore cone = cone_core_of(dir_name, *failure, at_failure, cracks);
+    out.cone_core.assign(cone.member.begin(), cone.member.end());
     {
         std::string csv = "id\n";
         for (std::size_t i = 0; i < cone.member.size(); ++i)
