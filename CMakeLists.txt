@@ -20,7 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
 # One floating-point contraction rule in every build: results are bitwise identical across thread counts.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -ffp-contract=off -fno-math-errno)
 if(CRUSHLAB_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -63,6 +63,7 @@ add_library(crushlab_lib
   src/model/contact_table.cpp
   src/contact/flat_joint_geometry.cpp
   src/contact/flat_joint.cpp
+  src/contact/flat_joint_intact.cpp
   src/search/neighbour_search.cpp
   src/engine/simulation.cpp
   src/engine/state.cpp

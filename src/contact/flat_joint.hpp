@@ -146,6 +146,29 @@ struct JointStepResult {
 JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinematics& kin,
                                 const FlatJointParams& p, std::vector<CrackEvent>& events);
 
+/// The ball arrays the intact-joint kernel reads (the engine's).
+struct JointBallView {
+    const Vec3* position;
+    const Vec3* velocity;
+    const Vec3* spin;
+    const double* radius;
+};
+
+/// Joints the intact-joint kernel steps at once (SIMD lanes), and the most elements per joint it takes.
+inline constexpr int kJointLanes = 8;
+inline constexpr int kIntactMaxElements = 16;
+
+/// The fast path of the joint step for intact joints (installed bonded, every element still bonded, at
+/// most kIntactMaxElements elements): for joints[0..count) (count ≤ kJointLanes) at once, the engine's
+/// joint kinematics (dt [s]), the frame rotation, the element forces and the force and moments on both
+/// balls about their centres (force, moment1, moment2: no conversion left to the caller). Each joint gets
+/// exactly the bits flat_joint_step and the engine's reference path give it. A joint the reference would
+/// treat otherwise — an element within 1e-9 of a strength, a spin over 1e-3 rad in the step, coincident
+/// balls — is not written and comes back as bit l of the result, for flat_joint_step. delete_joint[l] is
+/// set for the others (the shear-displacement deletion rule). Never allocates, throws or logs.
+std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
+                                      double dt, double stiffness_ratio, std::uint8_t* delete_joint);
+
 /// ∫(g_s + a·x + c·y)² dA over a unit-radius element (a, c: slopes scaled by R̄); a bonded element's
 /// normal strain energy is ½·k_n·R̄²·this.
 double flat_joint_gap_squared_integral(double g_s, double a, double c, const FlatJointElement& e);

@@ -105,46 +105,81 @@ void Simulation::compute_joint_forces(double dt) {
     double slip = 0.0;
     std::vector<double>& slip_parts = joint_slip_parts_;
     slip_parts.assign((m + kReductionBlock - 1) / kReductionBlock, 0.0);
+    std::vector<std::uint64_t>& intact_parts = joint_intact_parts_;
+    intact_parts.assign(slip_parts.size(), 0);
+    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data()};
+    const int elements = joints_.elements_per_joint;
+    const bool intact_kernel = !settings_.reference_joint_kernel && elements <= kIntactMaxElements;
 #pragma omp parallel num_threads(threads) if (m >= kParallelMin)
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
+        // The reference path of one joint: kinematics, flat_joint_step, moments about the ball centres.
+        auto reference_step = [&](std::size_t k) {
+            const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
+            const Vec3 d = b.position[j] - b.position[i];
+            const double dist = norm(d);
+            const Vec3 n = dist > 0.0 ? d * (1.0 / dist) : joints_.normal[k];
+            const double gap = dist - b.radius[i] - b.radius[j];
+            const Vec3 xc = b.position[i] + n * (b.radius[i] + 0.5 * gap);
+            const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
+                              (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
+            const Vec3 step_disp = vrel * dt;
+            const double dn = dot(step_disp, n);
+            const Vec3 rotation = (b.spin[j] - b.spin[i]) * dt;
+            const double twist = dot(rotation, n);
+            const JointKinematics kin{n, xc, step_disp - n * dn, dn, rotation - n * twist, twist,
+                                      (b.spin[i] + b.spin[j]) * (0.5 * dt)};
+            const std::size_t before = events.size();
+            const JointStepResult r = flat_joint_step(joints_, k, kin, joint_params_, events);
+            for (std::size_t e = before; e < events.size(); ++e) {
+                events[e].ball1 = b.id[i];
+                events[e].ball2 = b.id[j];
+            }
+            joint_delete_[k] = r.delete_joint;
+            const Vec3& f = joints_.force[k];
+            const Vec3 m_xc = joints_.moment2[k];
+            joints_.moment2[k] = m_xc + cross(xc - b.position[j], f);
+            joints_.moment1[k] = -m_xc + cross(xc - b.position[i], -f);
+            return r.slip_work_j;
+        };
 #pragma omp for schedule(static)
         for (std::size_t block = 0; block < slip_parts.size(); ++block) {
             double block_slip = 0.0;
             const std::size_t end = std::min(m, (block + 1) * kReductionBlock);
+            // Intact joints go through the SIMD kernel kJointLanes at a time; the joints it hands back and
+            // all others take the reference path. Each joint's result is its own, so the grouping (fixed
+            // by the block, not by the thread count) changes no bits.
+            std::uint32_t lanes[kJointLanes];
+            std::uint8_t remove[kJointLanes];
+            int queued = 0;
+            auto flush = [&] {
+                const std::uint32_t back =
+                    flat_joint_intact_steps(joints_, lanes, queued, view, dt, joint_params_.stiffness_ratio, remove);
+                for (int l = 0; l < queued; ++l) {
+                    if (back & (1u << l)) {
+                        block_slip += reference_step(lanes[l]);
+                    } else {
+                        joint_delete_[lanes[l]] = remove[l];
+                        ++intact_parts[block];
+                    }
+                }
+                queued = 0;
+            };
             for (std::size_t k = block * kReductionBlock; k < end; ++k) {
                 if (!joints_.active[k]) continue;
-                const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
-                const Vec3 d = b.position[j] - b.position[i];
-                const double dist = norm(d);
-                const Vec3 n = dist > 0.0 ? d * (1.0 / dist) : joints_.normal[k];
-                const double gap = dist - b.radius[i] - b.radius[j];
-                const Vec3 xc = b.position[i] + n * (b.radius[i] + 0.5 * gap);
-                const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
-                                  (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
-                const Vec3 step_disp = vrel * dt;
-                const double dn = dot(step_disp, n);
-                const Vec3 rotation = (b.spin[j] - b.spin[i]) * dt;
-                const double twist = dot(rotation, n);
-                const JointKinematics kin{n, xc, step_disp - n * dn, dn, rotation - n * twist, twist,
-                                          (b.spin[i] + b.spin[j]) * (0.5 * dt)};
-                const std::size_t before = events.size();
-                const JointStepResult r = flat_joint_step(joints_, k, kin, joint_params_, events);
-                for (std::size_t e = before; e < events.size(); ++e) {
-                    events[e].ball1 = b.id[i];
-                    events[e].ball2 = b.id[j];
+                if (intact_kernel && joints_.type[k] == JointType::Bonded && joints_.bonded_elements[k] == elements) {
+                    lanes[queued++] = static_cast<std::uint32_t>(k);
+                    if (queued == kJointLanes) flush();
+                    continue;
                 }
-                block_slip += r.slip_work_j;
-                joint_delete_[k] = r.delete_joint;
-                const Vec3& f = joints_.force[k];
-                const Vec3 m_xc = joints_.moment2[k];
-                joints_.moment2[k] = m_xc + cross(xc - b.position[j], f);
-                joints_.moment1[k] = -m_xc + cross(xc - b.position[i], -f);
+                block_slip += reference_step(k);
             }
+            if (queued > 0) flush();
             slip_parts[block] = block_slip;
         }
     }
     for (double s_part : slip_parts) slip += s_part;
+    for (std::uint64_t n_part : intact_parts) intact_joint_steps_ += n_part;
     joint_counts_.slip_work_j += slip;
     // Merge the events in (joint, element) order: the same log for any thread count.
     for (const auto& v : thread_cracks_) step_cracks_.insert(step_cracks_.end(), v.begin(), v.end());

@@ -23,6 +23,7 @@ struct SimulationSettings {
     double time_step_factor = 0.8;      ///< safety factor f of the automatic step (0, 1]
     int time_step_interval = 100;       ///< automatic step recomputed every this many steps (and on rebuild)
     double skin_m = 0.0;                ///< Verlet skin [m]; 0: 0.2 × the smallest radius
+    bool reference_joint_kernel = false;  ///< true: every joint by flat_joint_step (tests of the fast path)
 };
 
 /// Time spent in each stage of the step [s], accumulated.
@@ -93,6 +94,8 @@ public:
     JointTable& joints() { return joints_; }
     const FlatJointParams& flat_joint_params() const { return joint_params_; }
     const JointCounts& joint_counts() const { return joint_counts_; }
+    /// Joint-steps taken by the intact-joint SIMD kernel so far (the rest took flat_joint_step).
+    std::uint64_t intact_joint_steps() const { return intact_joint_steps_; }
     /// The element breaks of the last step, in (joint, element) order.
     const std::vector<CrackEvent>& step_cracks() const { return step_cracks_; }
     /// Elastic energy stored in the joints [J] (exact for bonded elements; for partly closed unbonded
@@ -142,6 +145,8 @@ private:
     std::vector<CrackEvent> step_cracks_;
     std::vector<std::vector<CrackEvent>> thread_cracks_;
     std::vector<std::uint8_t> joint_delete_;
+    std::vector<std::uint64_t> joint_intact_parts_;
+    std::uint64_t intact_joint_steps_ = 0;
     std::vector<double> joint_slip_parts_;        ///< per-block slip work of the last step
     std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild
     std::vector<Vec3> wall_reference_points_;  ///< wall points at the last rebuild

@@ -1,0 +1,120 @@
+// The intact-joint SIMD kernel against the reference path (flat_joint_step for every joint): the same
+// bits, step for step, on bonded random packings that are squeezed until their joints break.
+#include <gtest/gtest.h>
+
+#include "core/parallel.hpp"
+#include "core/rng.hpp"
+#include "engine/simulation.hpp"
+#include "genesis/random_packing.hpp"
+
+namespace crushlab {
+namespace {
+
+struct SqueezeResult {
+    std::vector<Vec3> position, spin, joint_force, joint_moment1, joint_moment2;
+    std::vector<CrackEvent> cracks;
+    std::uint64_t intact_steps = 0;
+    std::size_t deleted = 0;
+    double slip = 0;
+};
+
+/// A bonded packing of the paper's balls with random velocities and spins, squeezed by the box's top wall.
+SqueezeResult squeeze(bool reference, int rings, int sectors, int steps) {
+    double side = 0.0;
+    const std::vector<BallSpec> packing = dense_packing(600, 1.0e-3, 1.6e-3, 0.37, 5, side);
+    SimulationSettings s;
+    s.damping = 0.2;
+    s.reference_joint_kernel = reference;
+    Simulation sim(s);
+    Rng rng(11);
+    for (BallSpec b : packing) {
+        b.velocity_m_per_s = {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
+        b.spin_rad_per_s = {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)};
+        sim.balls().add(b);
+    }
+    std::vector<Wall> walls = box_walls({}, {side, side, side});
+    walls[5].velocity_m_per_s = {0, 0, -0.5};
+    for (const Wall& w : walls) sim.add_wall(w);
+    FlatJointParams p;
+    p.effective_modulus_pa = 1e8;
+    p.stiffness_ratio = 2.0;
+    p.friction = 0.5;
+    p.bond_tensile_strength_pa = 2e5;
+    p.bond_cohesion_pa = 4e5;
+    p.bond_friction_angle_deg = 30;
+    p.bond_tensile_strength_std_pa = 0.5e5;
+    p.installation_gap_m = 0.2e-3;
+    p.rings = rings;
+    p.sectors = sectors;
+    p.bonded_fraction = 0.9;
+    p.gapped_fraction = 0.05;
+    p.gap_mean_m = 0.01e-3;
+    sim.settings().linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
+    sim.install_flat_joints(p);
+    SqueezeResult r;
+    for (int k = 0; k < steps; ++k) {
+        sim.step();
+        r.cracks.insert(r.cracks.end(), sim.step_cracks().begin(), sim.step_cracks().end());
+    }
+    r.position = sim.balls().position;
+    r.spin = sim.balls().spin;
+    r.joint_force = sim.joints().force;
+    r.joint_moment1 = sim.joints().moment1;
+    r.joint_moment2 = sim.joints().moment2;
+    r.intact_steps = sim.intact_joint_steps();
+    r.deleted = sim.joint_counts().deleted;
+    r.slip = sim.joint_counts().slip_work_j;
+    return r;
+}
+
+template <class T>
+std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
+    std::size_t n = a.size() == b.size() ? 0 : 1;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) n += !(a[k] == b[k]);
+    return n;
+}
+
+void expect_same(const SqueezeResult& fast, const SqueezeResult& ref) {
+    EXPECT_EQ(differing(fast.position, ref.position), 0u);
+    EXPECT_EQ(differing(fast.spin, ref.spin), 0u);
+    EXPECT_EQ(differing(fast.joint_force, ref.joint_force), 0u);
+    EXPECT_EQ(differing(fast.joint_moment1, ref.joint_moment1), 0u);
+    EXPECT_EQ(differing(fast.joint_moment2, ref.joint_moment2), 0u);
+    ASSERT_EQ(fast.cracks.size(), ref.cracks.size());
+    std::size_t cracks = 0;
+    for (std::size_t k = 0; k < fast.cracks.size(); ++k) {
+        const CrackEvent &a = fast.cracks[k], &b = ref.cracks[k];
+        cracks += !(a.step == b.step && a.joint == b.joint && a.element == b.element && a.mode == b.mode &&
+                    a.sigma_pa == b.sigma_pa && a.tau_pa == b.tau_pa && a.position_m == b.position_m);
+    }
+    EXPECT_EQ(cracks, 0u);
+    EXPECT_EQ(fast.deleted, ref.deleted);
+    EXPECT_EQ(fast.slip, ref.slip);
+}
+
+TEST(IntactKernel, GivesTheReferenceBitsWhileJointsBreak) {
+    set_thread_count(1);
+    const SqueezeResult ref = squeeze(true, 1, 3, 3000);
+    const SqueezeResult fast = squeeze(false, 1, 3, 3000);
+    EXPECT_EQ(ref.intact_steps, 0u);
+    // The kernel must have done most of the work, and the squeeze must have broken joints both ways.
+    EXPECT_GT(fast.intact_steps, 3000u * 1000u);
+    std::size_t tension = 0, shear = 0;
+    for (const CrackEvent& e : ref.cracks) (e.mode == CrackMode::Tension ? tension : shear)++;
+    ASSERT_GT(tension, 10u);
+    ASSERT_GT(shear, 10u);
+    expect_same(fast, ref);
+}
+
+TEST(IntactKernel, GivesTheReferenceBitsForOtherLayoutsAndTwoThreads) {
+    set_thread_count(1);
+    const SqueezeResult ref = squeeze(true, 2, 4, 1500);
+    set_thread_count(2);
+    const SqueezeResult fast = squeeze(false, 2, 4, 1500);
+    EXPECT_GT(fast.intact_steps, 1500u * 1000u);
+    expect_same(fast, ref);
+    set_thread_count(1);
+}
+
+}  // namespace
+}  // namespace crushlab
