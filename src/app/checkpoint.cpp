@@ -12,7 +12,7 @@ namespace crushlab {
 namespace {
 
 constexpr char kMagic[8] = {'C', 'R', 'U', 'S', 'H', 'C', 'L', 'C'};
-constexpr std::uint32_t kVersion = 2;  // 2: a kind after the text hash
+constexpr std::uint32_t kVersion = 3;  // 2: a kind after the text hash; 3: no moment1, no element moments
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void note_signal(int sig) { g_signal = sig; }

@@ -20,6 +20,18 @@ double flat_joint_gap_squared_integral(double g_s, double a, double c, const Fla
     return g_s * g_s * e.area_m2 + 2.0 * g_s * (a * sx + c * sy) + a * a * ixx + 2.0 * a * c * ixy + c * c * iyy;
 }
 
+Vec2 element_moments(const JointTable& t, std::size_t k, int e) {
+    const double radius = t.radius_m[k];
+    const double a = -t.bend_rad[k].y * radius, c = t.bend_rad[k].x * radius;  // as in flat_joint_step
+    const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
+    const double g_s = t.surface_gap_m[k];
+    const ClosedGapIntegral gap = t.element_state[t.element(k, e)] == ElementState::Bonded
+                                      ? full_gap_integral(g_s, a, c, u)
+                                      : closed_gap_integral(g_s, a, c, u);
+    const double scale = t.normal_stiffness[k] * radius * radius * radius;
+    return {scale * gap.gap_moment_x_m4, scale * gap.gap_moment_y_m4};
+}
+
 Vec3 joint_axis_for(const Vec3& n) {
     // The coordinate axis least aligned with n (first such on ties), projected onto the plane.
     const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
@@ -64,11 +76,8 @@ void JointTable::add(std::uint32_t b1, std::uint32_t b2, JointType t, double rad
         element_state.push_back(bonded ? ElementState::Bonded : ElementState::Unbonded);
         element_shear_n.push_back({});
         element_normal_n.push_back(0.0);
-        element_moment_x.push_back(0.0);
-        element_moment_y.push_back(0.0);
     }
     force.push_back({});
-    moment1.push_back({});
     moment2.push_back({});
 }
 
@@ -111,8 +120,6 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
     ElementState* __restrict states = t.element_state.data() + first;
     Vec2* __restrict shears = t.element_shear_n.data() + first;
     double* __restrict normals = t.element_normal_n.data() + first;
-    double* __restrict moments_x = t.element_moment_x.data() + first;
-    double* __restrict moments_y = t.element_moment_y.data() + first;
     int bonded_left = t.bonded_elements[k];
     for (int e = 0; e < element_count; ++e) {
         const FlatJointElement& u = unit[e];
@@ -166,8 +173,6 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
         }
         shears[e] = shear;
         normals[e] = normal_force;
-        moments_x[e] = mx;
-        moments_y[e] = my;
         shear_sum += shear;
         normal_sum += normal_force;
         moment_x += mx;
@@ -200,8 +205,6 @@ void reassign_joint_material(JointTable& t, const FlatJointParams& from, const F
     }
     for (std::size_t e = 0; e < t.element_normal_n.size(); ++e) {
         t.element_normal_n[e] *= normal;
-        t.element_moment_x[e] *= normal;
-        t.element_moment_y[e] *= normal;
         t.element_shear_n[e] = t.element_shear_n[e] * shear;
     }
 }

@@ -80,11 +80,12 @@ struct JointTable {
     std::vector<ElementState> element_state;
     std::vector<Vec2> element_shear_n;         ///< shear force of each element on ball2, on (t1, t2) [N]
     std::vector<double> element_normal_n;      ///< normal force of each element, tension-positive [N]
-    std::vector<double> element_moment_x, element_moment_y;  ///< k_n∫g·x dA, k_n∫g·y dA [N·m] (t1, t2)
+    // The elements' moments k_n∫g·x dA, k_n∫g·y dA follow from the state: element_moments().
 
     // Per-step results:
     std::vector<Vec3> force;                   ///< force on ball2 [N] (ball1 gets −force)
-    std::vector<Vec3> moment1, moment2;        ///< moments on ball1, ball2 about their centres [N·m]
+    std::vector<Vec3> moment2;                 ///< moment on ball2 about its centre [N·m]; ball1 gets
+                                               ///< −moment2 − d × force, d from ball1's centre to ball2's
 
     std::size_t size() const { return ball1.size(); }
     /// The global vector of in-plane components v of joint k: v.x·t1 + v.y·t2.
@@ -115,8 +116,8 @@ void for_each_array(Table& t, PerJoint&& per_joint, PerElement&& per_element) {
     auto& g = per_element;
     f(t.ball1); f(t.ball2); f(t.type); f(t.active); f(t.radius_m); f(t.normal_stiffness); f(t.initial_gap_m);
     f(t.surface_gap_m); f(t.bend_rad); f(t.shear_displacement_m); f(t.axis1); f(t.normal); f(t.tensile_strength_pa);
-    f(t.cohesion_pa); f(t.tan_friction_angle); f(t.bonded_elements); f(t.force); f(t.moment1); f(t.moment2);
-    g(t.element_state); g(t.element_shear_n); g(t.element_normal_n); g(t.element_moment_x); g(t.element_moment_y);
+    f(t.cohesion_pa); f(t.tan_friction_angle); f(t.bonded_elements); f(t.force); f(t.moment2);
+    g(t.element_state); g(t.element_shear_n); g(t.element_normal_n);
 }
 
 /// The kinematics of one joint for one step (from the engine).
@@ -161,13 +162,17 @@ inline constexpr int kIntactMaxElements = 16;
 /// The fast path of the joint step for intact joints (installed bonded, every element still bonded, at
 /// most kIntactMaxElements elements): for joints[0..count) (count ≤ kJointLanes) at once, the engine's
 /// joint kinematics (dt [s]), the frame rotation, the element forces and the force and moments on both
-/// balls about their centres (force, moment1, moment2: no conversion left to the caller). Each joint gets
+/// balls about their centres (force, and moment2 about ball2's centre: no conversion left to the caller). Each joint gets
 /// exactly the bits flat_joint_step and the engine's reference path give it. A joint the reference would
 /// treat otherwise — an element within 1e-9 of a strength, a spin over 1e-3 rad in the step, coincident
 /// balls — is not written and comes back as bit l of the result, for flat_joint_step. delete_joint[l] is
 /// set for the others (the shear-displacement deletion rule). Never allocates, throws or logs.
 std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
                                       double dt, double stiffness_ratio, std::uint8_t* delete_joint);
+
+/// The moments k_n∫g·x dA and k_n∫g·y dA [N·m] of element e of joint k about the interface centre, on
+/// (t1, t2), from the joint's state: over the whole element while it is bonded, over its closed part after.
+Vec2 element_moments(const JointTable& t, std::size_t k, int e);
 
 /// ∫(g_s + a·x + c·y)² dA over a unit-radius element (a, c: slopes scaled by R̄); a bonded element's
 /// normal strain energy is ½·k_n·R̄²·this.

@@ -105,7 +105,7 @@ std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count,
     const Pack3 n = d * (1.0 / dist);
     const Pack g = dist - r_i - r_j;
     const Pack3 xc = p_i + n * (r_i + 0.5 * g);
-    const Pack3 arm_i = xc - p_i, arm_j = xc - p_j;
+    const Pack3 arm_i = xc - p_i, arm_j = xc - p_j;  // from the ball centres to the contact point
     const Pack3 vrel = (v_j + cross(w_j, arm_j)) - (v_i + cross(w_i, arm_i));
     const Pack3 step_disp = vrel * dt;
     const Pack dn = dot(step_disp, n);
@@ -148,7 +148,7 @@ std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count,
 
     // Elements, summed in element order as in flat_joint_step.
     Pack2 shear_new[kIntactMaxElements];
-    Pack normal_new[kIntactMaxElements], moment_x_new[kIntactMaxElements], moment_y_new[kIntactMaxElements];
+    Pack normal_new[kIntactMaxElements];
     Pack2 shear_sum{};
     Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{};
     for (int e = 0; e < elements; ++e) {
@@ -175,8 +175,6 @@ std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count,
         bad |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
         shear_new[e] = shear;
         normal_new[e] = nf;
-        moment_x_new[e] = mx;
-        moment_y_new[e] = my;
         shear_sum.x += shear.x;
         shear_sum.y += shear.y;
         normal_sum += nf;
@@ -189,7 +187,6 @@ std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count,
     const Pack3 force = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
     const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
     const Pack3 moment2 = m_xc + cross(arm_j, force);
-    const Pack3 moment1 = -m_xc + cross(arm_i, -force);
     const Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
 
     // Scatter the lanes that stayed intact; hand back the others untouched.
@@ -210,11 +207,8 @@ std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count,
             const std::size_t slot = first + static_cast<std::size_t>(e);
             t.element_shear_n[slot] = lane(shear_new[e], l);
             t.element_normal_n[slot] = normal_new[e][l];
-            t.element_moment_x[slot] = moment_x_new[e][l];
-            t.element_moment_y[slot] = moment_y_new[e][l];
         }
         t.force[k] = lane(force, l);
-        t.moment1[k] = lane(moment1, l);
         t.moment2[k] = lane(moment2, l);
         delete_joint[l] = remove[l] != 0;
     }

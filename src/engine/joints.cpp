@@ -81,16 +81,19 @@ void Simulation::adopt_flat_joints(JointTable joints, const FlatJointParams& p) 
     if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;
 }
 
-void Simulation::mark_joined_pairs() {
-    // Both lists are sorted by the ordered id pair: one merge marks the pairs an active joint holds.
+std::vector<BallPair> Simulation::drop_joined_pairs(std::vector<BallPair> pairs) const {
+    // Both lists are sorted by the ordered id pair: one merge finds the pairs an active joint holds.
     const auto& ids = balls_.id;
-    std::size_t j = 0;
-    for (std::size_t k = 0; k < contacts_.size(); ++k) {
-        const auto key = std::make_pair(ids[contacts_.ball1[k]], ids[contacts_.ball2[k]]);
+    std::size_t j = 0, kept = 0;
+    for (const BallPair& pair : pairs) {
+        const auto key = std::make_pair(ids[pair.first], ids[pair.second]);
         while (j < joints_.size() && std::make_pair(ids[joints_.ball1[j]], ids[joints_.ball2[j]]) < key) ++j;
-        contacts_.joined[k] = j < joints_.size() && joints_.active[j] &&
-                              std::make_pair(ids[joints_.ball1[j]], ids[joints_.ball2[j]]) == key;
+        const bool joined = j < joints_.size() && joints_.active[j] &&
+                            std::make_pair(ids[joints_.ball1[j]], ids[joints_.ball2[j]]) == key;
+        if (!joined) pairs[kept++] = pair;
     }
+    pairs.resize(kept);
+    return pairs;
 }
 
 void Simulation::compute_joint_forces(double dt) {
@@ -137,9 +140,7 @@ void Simulation::compute_joint_forces(double dt) {
             }
             joint_delete_[k] = r.delete_joint;
             const Vec3& f = joints_.force[k];
-            const Vec3 m_xc = joints_.moment2[k];
-            joints_.moment2[k] = m_xc + cross(xc - b.position[j], f);
-            joints_.moment1[k] = -m_xc + cross(xc - b.position[i], -f);
+            joints_.moment2[k] = joints_.moment2[k] + cross(xc - b.position[j], f);
             return r.slip_work_j;
         };
 #pragma omp for schedule(static)
@@ -198,7 +199,6 @@ void Simulation::compute_joint_forces(double dt) {
         if (!joint_delete_[k] || !joints_.active[k]) continue;
         joints_.active[k] = 0;
         joints_.force[k] = {};
-        joints_.moment1[k] = {};
         joints_.moment2[k] = {};
         joint_counts_.bonded_elements -= joints_.bonded_elements[k];
         ++joint_counts_.deleted;

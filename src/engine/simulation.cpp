@@ -106,9 +106,8 @@ void Simulation::update_neighbours_if_needed() {
     if (rebuild) {
         const double s = skin();
         built_skin_ = s;
-        contacts_.rebuild(find_ball_pairs(balls_, s), balls_.id);
+        contacts_.rebuild(drop_joined_pairs(find_ball_pairs(balls_, s)), balls_.id);
         wall_contacts_.rebuild(find_wall_pairs(balls_, walls_, s), balls_.id);
-        mark_joined_pairs();
         adjacency_.build(contacts_, balls_.size());
         wall_adjacency_.build(wall_contacts_, balls_.size());
         reference_positions_ = balls_.position;
@@ -135,7 +134,7 @@ double Simulation::critical_time_step_s() const {
     const std::size_t n = balls_.size();
     if (n == 0) return 1.0;
     const LinearParams& p = settings_.linear;
-    // Stiffness sums from the geometric overlaps of the candidate pairs (no dependence on flags).
+    // Stiffness sums from the geometric overlaps of the candidate pairs and the joints (no dependence on flags).
     auto ball_ball = [&](std::uint32_t k, std::uint32_t self, double& kt, double& kr) {
         const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
         const double dist = norm(balls_.position[j] - balls_.position[i]);
@@ -182,6 +181,14 @@ double Simulation::critical_time_step_s() const {
                 const double lever = r + 0.5 * gap;
                 kt += std::max(kn, ks) * area;
                 kr += kn * area * rj * rj / 4.0 + ks * area * rj * rj / 2.0 + ks * area * lever * lever;
+                // An overlapping joined pair also counts the linear contact's stiffness, as any overlapping
+                // pair does (the contact table leaves joined pairs out): a bound, not the law in force.
+                if (gap < 0.0) {
+                    const double kn_linear = linear_normal_stiffness(p, std::min(r, balls_.radius[other]), r + balls_.radius[other]);
+                    const double ks_linear = kn_linear / p.stiffness_ratio;
+                    kt += std::max(kn_linear, ks_linear);
+                    kr += ks_linear * lever * lever;
+                }
             }
         // A ball without contacts is given one nominal contact with a like ball.
         const double kn_nominal = linear_normal_stiffness(p, r, 2.0 * r);
@@ -202,19 +209,23 @@ void Simulation::compute_contact_forces() {
     const BallStore& b = balls_;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::size_t k = 0; k < m; ++k) {
+        // A pair out of contact holds nothing: its slots are cleared once, when it leaves, and a pair that
+        // stays apart costs no stores.
+        auto release = [&] {
+            if (!contacts_.touching[k]) return;
+            contacts_.shear_force[k] = {};
+            contacts_.force[k] = {};
+            contacts_.moment2[k] = {};
+            contacts_.energy[k] = 0.0;
+            contacts_.touching[k] = 0;
+        };
         const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
         const Vec3 d = b.position[j] - b.position[i];
         const double dist = norm(d);
         const double ri = b.radius[i], rj = b.radius[j];
         const double overlap = ri + rj - dist;
-        if (overlap <= 0.0 || dist == 0.0 || contacts_.joined[k]) {
-            contacts_.shear_force[k] = {};
-            contacts_.force[k] = {};
-            contacts_.moment1[k] = {};
-            contacts_.moment2[k] = {};
-            contacts_.energy[k] = 0.0;
-            contacts_.touching[k] = 0;
-            if (dist > 0.0) contacts_.normal[k] = d / dist;
+        if (overlap <= 0.0 || dist == 0.0) {
+            release();
             continue;
         }
         const Vec3 n = d / dist;
@@ -229,7 +240,6 @@ void Simulation::compute_contact_forces() {
         const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, p.friction, old_n, contacts_.shear_force[k]);
         contacts_.force[k] = f.force_on_2_n;
         contacts_.moment2[k] = cross(xc - b.position[j], f.force_on_2_n);
-        contacts_.moment1[k] = cross(xc - b.position[i], -f.force_on_2_n);
         const double fn = kn * overlap;
         contacts_.energy[k] = 0.5 * fn * fn / kn +
                               0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
@@ -290,32 +300,38 @@ void Simulation::gather_forces() {
     const auto t0 = Clock::now();
     const std::size_t n = balls_.size();
     // Sums ball i's pair forces through an adjacency in its fixed (partner-id) order: the low bit of an
-    // entry says whether the ball is the pair's second ball (force as stored) or its first (opposite).
-    auto add_pairs = [](std::size_t i, const Adjacency& adj, const std::vector<Vec3>& force,
-                        const std::vector<Vec3>& moment1, const std::vector<Vec3>& moment2, Vec3& f, Vec3& m) {
+    // entry says whether the ball is the pair's second ball (force and moment as stored) or its first
+    // (−force, and the moment −M2 − d × F with d from ball1's centre to ball2's: the pair's moments about
+    // the two centres differ by (x1 − x2) × F). Pairs that carry nothing (contacts out of touch) are
+    // skipped: their slots hold zeros.
+    const std::vector<Vec3>& x = balls_.position;
+    auto add_pairs = [&x](std::size_t i, const Adjacency& adj, const std::vector<std::uint32_t>& second,
+                          const std::vector<Vec3>& force, const std::vector<Vec3>& moment2,
+                          const std::uint8_t* carries, Vec3& f, Vec3& m) {
         if (i + 1 >= adj.offsets.size()) return;
         for (std::uint32_t e = adj.offsets[i]; e < adj.offsets[i + 1]; ++e) {
             const std::uint32_t entry = adj.entries[e];
             const std::uint32_t k = entry >> 1;
+            if (carries && !carries[k]) continue;
             if (entry & 1u) {
                 f += force[k];
                 m += moment2[k];
             } else {
                 f -= force[k];
-                m += moment1[k];
+                m -= moment2[k] + cross(x[second[k]] - x[i], force[k]);
             }
         }
     };
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
-        add_pairs(i, adjacency_, contacts_.force, contacts_.moment1, contacts_.moment2, f, m);
+        add_pairs(i, adjacency_, contacts_.ball2, contacts_.force, contacts_.moment2, contacts_.touching.data(), f, m);
         for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t k = wall_adjacency_.entries[e];
             f += wall_contacts_.force[k];
             m += wall_contacts_.moment[k];
         }
-        add_pairs(i, joint_adjacency_, joints_.force, joints_.moment1, joints_.moment2, f, m);
+        add_pairs(i, joint_adjacency_, joints_.ball2, joints_.force, joints_.moment2, nullptr, f, m);
         balls_.force[i] = f;
         balls_.moment[i] = m;
     }
@@ -408,7 +424,7 @@ std::size_t Simulation::memory_bytes() const {
                         bytes(b.density) + bytes(b.fixed) + bytes(b.by_id()) + b.size() * 3 * sizeof(void*);
     const BallContacts& c = contacts_;
     total += bytes(c.ball1) + bytes(c.ball2) + bytes(c.shear_force) + bytes(c.normal) + bytes(c.force) +
-             bytes(c.moment1) + bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
+             bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
     const WallContacts& w = wall_contacts_;
     total += bytes(w.ball) + bytes(w.wall) + bytes(w.shear_force) + bytes(w.normal) + bytes(w.reference_overlap) +
              bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);

@@ -124,7 +124,8 @@ private:
     void compute_contact_forces();
     void compute_wall_forces();
     void compute_joint_forces(double dt);
-    void mark_joined_pairs();
+    /// Removes the pairs an active flat joint holds (they take the joint's law, not the linear one).
+    std::vector<BallPair> drop_joined_pairs(std::vector<BallPair> pairs) const;
     /// Makes the present contacts of every wall (or of the walls pending a stress-free start) take
     /// their current overlap as reference.
     void set_wall_references(bool only_pending);

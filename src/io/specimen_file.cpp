@@ -106,8 +106,7 @@ std::string specimen_bytes(const Specimen& s) {
     w.put_all(t.shear_displacement_m); w.put_all(t.axis1); w.put_all(t.normal); w.put_all(t.tensile_strength_pa);
     w.put_all(t.cohesion_pa); w.put_all(t.tan_friction_angle); w.put_all(t.bonded_elements);
     w.put_all(t.element_state); w.put_all(t.element_shear_n); w.put_all(t.element_normal_n);
-    w.put_all(t.element_moment_x); w.put_all(t.element_moment_y);
-    w.put_all(t.force); w.put_all(t.moment1); w.put_all(t.moment2);
+    w.put_all(t.force); w.put_all(t.moment2);
 
     return seal(kMagic, kSpecimenFormatVersion, w.bytes);
 }
@@ -127,7 +126,7 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
         r.fail("its element layout (rings, sectors) is out of range [1, 64]");
     if (per_joint != s.material.rings * s.material.sectors) r.fail("its element count does not match its layout");
     r.expect_count(balls, 48, "balls");
-    r.expect_count(joints, 200 + 40 * static_cast<std::size_t>(per_joint), "joints");
+    r.expect_count(joints, 196 + 25 * static_cast<std::size_t>(per_joint), "joints");
     const auto shape = r.get<std::uint32_t>();
     if (shape > 2) r.fail("its vessel shape is unknown");
     s.vessel.shape = static_cast<VesselSpec::Shape>(shape);
@@ -167,8 +166,13 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     if (version == 1) r.get_all(shear_v1, e);
     else r.get_all(t.element_shear_n, e);
     r.get_all(t.element_normal_n, e);
-    r.get_all(t.element_moment_x, e); r.get_all(t.element_moment_y, e);
-    r.get_all(t.force, joints); r.get_all(t.moment1, joints); r.get_all(t.moment2, joints);
+    // Versions 1 and 2 also held the elements' moments and the moment on ball1, which follow from the rest.
+    std::vector<double> moments_v2;
+    std::vector<Vec3> moment1_v2;
+    if (version <= 2) r.get_all(moments_v2, e), r.get_all(moments_v2, e);
+    r.get_all(t.force, joints);
+    if (version <= 2) r.get_all(moment1_v2, joints);
+    r.get_all(t.moment2, joints);
     if (version == 1) {
         t.bend_rad.resize(joints);
         t.shear_displacement_m.resize(joints);

@@ -43,9 +43,7 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     shear_force = std::move(new_shear);
     normal = std::move(new_normal);
     touching = std::move(new_touching);
-    joined.assign(n, 0);
     force.assign(n, {});
-    moment1.assign(n, {});
     moment2.assign(n, {});
     energy.assign(n, 0.0);
 }

@@ -9,7 +9,8 @@
 
 namespace crushlab {
 
-/// Ball–ball contacts (linear model), one entry per candidate pair of the neighbour list.
+/// Ball–ball contacts (linear model), one entry per candidate pair of the neighbour list that no active flat
+/// joint holds (a joint's pair enters the table at the rebuild that follows the joint's deletion).
 /// Entries are sorted by (id of ball1, id of ball2) with id(ball1) < id(ball2).
 struct BallContacts {
     std::vector<std::uint32_t> ball1, ball2;  ///< ball indices
@@ -18,10 +19,10 @@ struct BallContacts {
     std::vector<Vec3> normal;                 ///< last step's unit normal from ball1 to ball2
     // Per-step results:
     std::vector<Vec3> force;                  ///< force on ball2 [N] (ball1 gets −force)
-    std::vector<Vec3> moment1, moment2;       ///< moments on ball1, ball2 about their centres [N·m]
+    std::vector<Vec3> moment2;                ///< moment on ball2 about its centre [N·m]; ball1 gets
+                                              ///< −moment2 − d × force, d from ball1's centre to ball2's
     std::vector<double> energy;               ///< elastic energy stored in the contact [J]
     std::vector<std::uint8_t> touching;       ///< 1 when in contact this step
-    std::vector<std::uint8_t> joined;         ///< 1 when an active flat joint holds the pair (linear law skipped)
 
     std::size_t size() const { return ball1.size(); }
     /// Replaces the entries by new_pairs (sorted like the table), carrying the state of every pair that

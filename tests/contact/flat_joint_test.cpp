@@ -144,8 +144,9 @@ TEST(FlatJointMaterial, AReassignedMaterialCarriesTheElementsOnAsIfItHadBeenTher
         const std::size_t k = x.element(0, e);
         ASSERT_GT(std::abs(y.element_normal_n[k]), 1e-3);
         EXPECT_NEAR(x.element_normal_n[k], y.element_normal_n[k], 1e-9 * std::abs(y.element_normal_n[k]));
-        EXPECT_NEAR(x.element_moment_x[k], y.element_moment_x[k], 1e-9 * std::abs(y.element_moment_x[k]) + 1e-18);
-        EXPECT_NEAR(x.element_moment_y[k], y.element_moment_y[k], 1e-9 * std::abs(y.element_moment_y[k]) + 1e-18);
+        const Vec2 mx = element_moments(x, 0, e), my = element_moments(y, 0, e);
+        EXPECT_NEAR(mx.x, my.x, 1e-9 * std::abs(my.x) + 1e-18);
+        EXPECT_NEAR(mx.y, my.y, 1e-9 * std::abs(my.y) + 1e-18);
         const Vec2 ds = x.element_shear_n[k] - y.element_shear_n[k];
         EXPECT_LT(std::hypot(ds.x, ds.y), 1e-9 * std::hypot(y.element_shear_n[k].x, y.element_shear_n[k].y)) << e;
     }

@@ -61,7 +61,8 @@ inline JointLoad joint_load(const Simulation& sim, std::size_t k = 0) {
         l.normal_n += t.element_normal_n[slot];
         const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
         const Vec3 centroid = (t1 * u.centroid_x_m + t2 * u.centroid_y_m) * t.radius_m[k];
-        l.moment_n_m += t2 * t.element_moment_x[slot] - t1 * t.element_moment_y[slot] + cross(centroid, t.in_space(k, t.element_shear_n[slot]));
+        const Vec2 m = element_moments(t, k, e);
+        l.moment_n_m += t2 * m.x - t1 * m.y + cross(centroid, t.in_space(k, t.element_shear_n[slot]));
     }
     l.force_n = t.force[k];
     return l;

@@ -136,7 +136,8 @@ Vec3 normal_loads(const Simulation& sim) {
     Vec3 f;
     for (int e = 0; e < t.elements_per_joint; ++e) {
         const std::size_t slot = t.element(0, e);
-        f += Vec3{t.element_normal_n[slot], t.element_moment_y[slot], -t.element_moment_x[slot]};
+        const Vec2 m = element_moments(t, 0, e);
+        f += Vec3{t.element_normal_n[slot], m.y, -m.x};
     }
     return f;
 }
