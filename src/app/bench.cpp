@@ -60,7 +60,22 @@ std::vector<BallSpec> bench_balls(const BenchOptions& o, Vec3& box_lo, Vec3& box
     std::vector<BallSpec> balls = dense_packing(o.balls, kDiameterMin, kDiameterMax, 0.37, o.seed, side);
     box_lo = {};
     box_hi = {side, side, side};
-    return balls;
+    if (o.tile <= 1) return balls;
+    // A tiling of the one packing: copies side by side in a tile³ grid, in space order again. Balls of
+    // neighbouring copies face each other across the box faces (never overlapping), so a bonded tiling is
+    // one block of the same material with slightly fewer joints across the seams.
+    std::vector<BallSpec> tiled;
+    tiled.reserve(balls.size() * static_cast<std::size_t>(o.tile * o.tile * o.tile));
+    for (int a = 0; a < o.tile; ++a)
+        for (int b = 0; b < o.tile; ++b)
+            for (int c = 0; c < o.tile; ++c)
+                for (BallSpec ball : balls) {
+                    ball.position_m += Vec3{a * side, b * side, c * side};
+                    tiled.push_back(ball);
+                }
+    sort_spatially(tiled);  // and new ids
+    box_hi = {o.tile * side, o.tile * side, o.tile * side};
+    return tiled;
 }
 
 Simulation linear_bench(const BenchOptions& o) {

@@ -16,6 +16,7 @@ struct BenchOptions {
     std::string specimen;          ///< flat_joint: a specimen file (.clb) instead of a packing
     std::string packing;           ///< a plain "x y z r" file [m] (density 2650 kg/m³) instead of a packing
     double installation_gap_m = 0.2e-3;  ///< flat_joint without a specimen: g_i
+    int tile = 1;                  ///< the packing (not a specimen) repeated tile × tile × tile times, side by side
 };
 
 /// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements.

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
     bench->add_option("--steps", bench_options.steps, "Timed steps")->check(CLI::Range(1, 100'000'000));
     bench->add_option("--threads", bench_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     bench->add_option("--seed", bench_options.seed, "Packing seed");
+    bench->add_option("--tile", bench_options.tile, "Repeat the packing (--balls) tile × tile × tile times side by side")
+        ->check(CLI::Range(1, 20));
 
     GenesisOptions genesis_options;
     std::uint64_t genesis_seed = 0;

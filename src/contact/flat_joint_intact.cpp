@@ -35,7 +35,6 @@ struct Pack2 {
 
 CRUSHLAB_LANE Pack3 operator+(const Pack3& a, const Pack3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 CRUSHLAB_LANE Pack3 operator-(const Pack3& a, const Pack3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-CRUSHLAB_LANE Pack3 operator-(const Pack3& a) { return {-a.x, -a.y, -a.z}; }
 CRUSHLAB_LANE Pack3 operator*(const Pack3& a, const Pack& s) { return {a.x * s, a.y * s, a.z * s}; }
 CRUSHLAB_LANE Pack3 operator*(const Pack3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 CRUSHLAB_LANE Pack3 operator/(const Pack3& a, const Pack& s) { return {a.x / s, a.y / s, a.z / s}; }
