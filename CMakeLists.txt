@@ -115,6 +115,13 @@ target_link_libraries(crushlab_lib PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_js
 add_executable(crushlab src/app/main.cpp)
 target_link_libraries(crushlab PRIVATE crushlab_lib CLI11::CLI11)
 
+# Micro-benchmarks (Google Benchmark; bench/run.sh): the STREAM triad and the bonded step by kernel.
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT CRUSHLAB_FUZZ)
+  add_executable(crushlab_microbench bench/microbench.cpp)
+  target_link_libraries(crushlab_microbench PRIVATE crushlab_lib benchmark::benchmark)
+endif()
+
 if(CRUSHLAB_FUZZ)
   foreach(_target fuzz_case_files fuzz_specimen)
     add_executable(${_target} fuzz/${_target}.cpp)

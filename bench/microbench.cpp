@@ -1,0 +1,79 @@
+// Google Benchmark micro-benchmarks (bench/run.sh runs them; docs/performance.md): the memory bandwidth
+// of this machine (a STREAM triad, the roofline's bandwidth) and the bonded step with the intact-joint
+// kernel against the reference joint path on the same bonded packing.
+#include <benchmark/benchmark.h>
+
+#include <omp.h>
+
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "core/rng.hpp"
+#include "engine/simulation.hpp"
+#include "genesis/random_packing.hpp"
+
+namespace {
+
+using namespace crushlab;
+
+// a[i] = b[i] + s·c[i] over arrays far larger than the caches; 24 bytes move per element (the write
+// allocation not counted, as STREAM does).
+void BM_StreamTriad(benchmark::State& state) {
+    const std::size_t n = std::size_t{1} << 25;  // 32 Mi doubles, 256 MiB per array
+    const int threads = static_cast<int>(state.range(0));
+    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+    for (auto _ : state) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
+        benchmark::DoNotOptimize(a.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * n * 3 * sizeof(double)));
+    state.counters["threads"] = threads;
+}
+BENCHMARK(BM_StreamTriad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+// The paper's gypsum bonded on a dense random packing of 8,000 balls (g_i = 0.2 mm, about 4.5 joints
+// per ball), nothing breaking, under random velocities and spins.
+Simulation bonded(bool reference) {
+    double side = 0.0;
+    SimulationSettings s;
+    s.damping = 0.7;
+    s.reference_joint_kernel = reference;
+    s.linear = {8e9, 3.0, 0.577};
+    Simulation sim(s);
+    Rng rng(3);
+    for (BallSpec b : dense_packing(8000, 1.0e-3, 1.6e-3, 0.37, 1, side)) {
+        b.velocity_m_per_s = {rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)};
+        b.spin_rad_per_s = {rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-10, 10)};
+        sim.balls().add(b);
+    }
+    FlatJointParams p;
+    p.effective_modulus_pa = 8e9;
+    p.stiffness_ratio = 3.0;
+    p.friction = 0.577;
+    p.bond_tensile_strength_pa = p.bond_cohesion_pa = 1e12;
+    p.bond_friction_angle_deg = 30;
+    p.installation_gap_m = 0.2e-3;
+    sim.install_flat_joints(p);
+    sim.run(20);
+    return sim;
+}
+
+void joint_step(benchmark::State& state, bool reference) {
+    set_thread_count(static_cast<int>(state.range(0)));
+    Simulation sim = bonded(reference);
+    for (auto _ : state) sim.step();
+    state.counters["joint_steps_per_second"] = benchmark::Counter(
+        static_cast<double>(sim.joints().size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["ball_steps_per_second"] = benchmark::Counter(
+        static_cast<double>(sim.balls().size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_BondedStepIntactKernel(benchmark::State& state) { joint_step(state, false); }
+void BM_BondedStepReferenceKernel(benchmark::State& state) { joint_step(state, true); }
+BENCHMARK(BM_BondedStepIntactKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BondedStepReferenceKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
