@@ -90,4 +90,5 @@ PY
 fi
 machine="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB"
 printf '%s\n' "${runs[@]}" > "$work/runs.jsonl"
-python3 tools/bench_report.py "$json" "$machine" "$work/runs.jsonl"
+py=python3; [ -x /usr/bin/python3 ] && py=/usr/bin/python3  # the Debian one has matplotlib (tools/install-deps.sh)
+"$py" tools/bench_report.py "$json" "$machine" "$work/runs.jsonl"
