@@ -215,6 +215,7 @@ void Simulation::compute_contact_forces() {
             if (!contacts_.touching[k]) return;
             contacts_.shear_force[k] = {};
             contacts_.force[k] = {};
+            contacts_.moment1[k] = {};
             contacts_.moment2[k] = {};
             contacts_.energy[k] = 0.0;
             contacts_.touching[k] = 0;
@@ -240,6 +241,7 @@ void Simulation::compute_contact_forces() {
         const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, p.friction, old_n, contacts_.shear_force[k]);
         contacts_.force[k] = f.force_on_2_n;
         contacts_.moment2[k] = cross(xc - b.position[j], f.force_on_2_n);
+        contacts_.moment1[k] = cross(xc - b.position[i], -f.force_on_2_n);
         const double fn = kn * overlap;
         contacts_.energy[k] = 0.5 * fn * fn / kn +
                               0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
@@ -300,38 +302,46 @@ void Simulation::gather_forces() {
     const auto t0 = Clock::now();
     const std::size_t n = balls_.size();
     // Sums ball i's pair forces through an adjacency in its fixed (partner-id) order: the low bit of an
-    // entry says whether the ball is the pair's second ball (force and moment as stored) or its first
-    // (−force, and the moment −M2 − d × F with d from ball1's centre to ball2's: the pair's moments about
-    // the two centres differ by (x1 − x2) × F). Pairs that carry nothing (contacts out of touch) are
-    // skipped: their slots hold zeros.
-    const std::vector<Vec3>& x = balls_.position;
-    auto add_pairs = [&x](std::size_t i, const Adjacency& adj, const std::vector<std::uint32_t>& second,
-                          const std::vector<Vec3>& force, const std::vector<Vec3>& moment2,
-                          const std::uint8_t* carries, Vec3& f, Vec3& m) {
-        if (i + 1 >= adj.offsets.size()) return;
-        for (std::uint32_t e = adj.offsets[i]; e < adj.offsets[i + 1]; ++e) {
-            const std::uint32_t entry = adj.entries[e];
-            const std::uint32_t k = entry >> 1;
-            if (carries && !carries[k]) continue;
-            if (entry & 1u) {
-                f += force[k];
-                m += moment2[k];
-            } else {
-                f -= force[k];
-                m -= moment2[k] + cross(x[second[k]] - x[i], force[k]);
-            }
-        }
-    };
+    // entry says whether the ball is the pair's second ball (force and moment2 as stored) or its first
+    // (−force, and moment1). Contacts store moment1; a joint does not, and its ball1 gets −M2 − d × F, d
+    // from ball1's centre to ball2's (the pair's moments about the two centres differ by (x1 − x2) × F).
+    // Contacts out of touch are skipped: their slots hold zeros.
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
-        add_pairs(i, adjacency_, contacts_.ball2, contacts_.force, contacts_.moment2, contacts_.touching.data(), f, m);
+        const BallContacts& c = contacts_;
+        const std::uint32_t contacts_end = i + 1 < adjacency_.offsets.size() ? adjacency_.offsets[i + 1] : 0;
+        for (std::uint32_t e = contacts_end > 0 ? adjacency_.offsets[i] : 0; e < contacts_end; ++e) {
+            const std::uint32_t entry = adjacency_.entries[e];
+            const std::uint32_t k = entry >> 1;
+            if (!c.touching[k]) continue;
+            if (entry & 1u) {
+                f += c.force[k];
+                m += c.moment2[k];
+            } else {
+                f -= c.force[k];
+                m += c.moment1[k];
+            }
+        }
         for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t k = wall_adjacency_.entries[e];
             f += wall_contacts_.force[k];
             m += wall_contacts_.moment[k];
         }
-        add_pairs(i, joint_adjacency_, joints_.ball2, joints_.force, joints_.moment2, nullptr, f, m);
+        if (i + 1 < joint_adjacency_.offsets.size()) {
+            const JointTable& t = joints_;
+            for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
+                const std::uint32_t entry = joint_adjacency_.entries[e];
+                const std::uint32_t k = entry >> 1;
+                if (entry & 1u) {
+                    f += t.force[k];
+                    m += t.moment2[k];
+                } else {
+                    f -= t.force[k];
+                    m -= t.moment2[k] + cross(balls_.position[t.ball2[k]] - balls_.position[i], t.force[k]);
+                }
+            }
+        }
         balls_.force[i] = f;
         balls_.moment[i] = m;
     }
@@ -424,7 +434,7 @@ std::size_t Simulation::memory_bytes() const {
                         bytes(b.density) + bytes(b.fixed) + bytes(b.by_id()) + b.size() * 3 * sizeof(void*);
     const BallContacts& c = contacts_;
     total += bytes(c.ball1) + bytes(c.ball2) + bytes(c.shear_force) + bytes(c.normal) + bytes(c.force) +
-             bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
+             bytes(c.moment1) + bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
     const WallContacts& w = wall_contacts_;
     total += bytes(w.ball) + bytes(w.wall) + bytes(w.shear_force) + bytes(w.normal) + bytes(w.reference_overlap) +
              bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);

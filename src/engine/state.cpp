@@ -13,7 +13,7 @@ void ball_arrays(Balls& b, F&& f) {
 }
 template <class Contacts, class F>
 void contact_arrays(Contacts& c, F&& f) {
-    f(c.ball1); f(c.ball2); f(c.shear_force); f(c.normal); f(c.force); f(c.moment2); f(c.energy);
+    f(c.ball1); f(c.ball2); f(c.shear_force); f(c.normal); f(c.force); f(c.moment1); f(c.moment2); f(c.energy);
     f(c.touching);
 }
 template <class Contacts, class F>

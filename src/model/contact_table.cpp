@@ -44,6 +44,7 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     normal = std::move(new_normal);
     touching = std::move(new_touching);
     force.assign(n, {});
+    moment1.assign(n, {});
     moment2.assign(n, {});
     energy.assign(n, 0.0);
 }

@@ -19,8 +19,7 @@ struct BallContacts {
     std::vector<Vec3> normal;                 ///< last step's unit normal from ball1 to ball2
     // Per-step results:
     std::vector<Vec3> force;                  ///< force on ball2 [N] (ball1 gets −force)
-    std::vector<Vec3> moment2;                ///< moment on ball2 about its centre [N·m]; ball1 gets
-                                              ///< −moment2 − d × force, d from ball1's centre to ball2's
+    std::vector<Vec3> moment1, moment2;       ///< moments on ball1, ball2 about their centres [N·m]
     std::vector<double> energy;               ///< elastic energy stored in the contact [J]
     std::vector<std::uint8_t> touching;       ///< 1 when in contact this step
 
