@@ -4,6 +4,7 @@
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
+#include "support/breakable_material.hpp"
 
 namespace crushlab {
 namespace {
@@ -54,15 +55,7 @@ std::vector<CrackEvent> bonded_packing_cracks(const std::vector<BallSpec>& packi
     std::vector<Wall> walls = box_walls({}, {side, side, side});
     walls[5].velocity_m_per_s = {0, 0, -0.5};
     for (const Wall& w : walls) sim.add_wall(w);
-    FlatJointParams p;
-    p.effective_modulus_pa = 1e8;
-    p.stiffness_ratio = 2.0;
-    p.friction = 0.5;
-    p.bond_tensile_strength_pa = 2e5;
-    p.bond_cohesion_pa = 4e5;
-    p.bond_friction_angle_deg = 30;
-    p.installation_gap_m = 0.2e-3;
-    p.bond_tensile_strength_std_pa = 0.5e5;
+    const FlatJointParams p = test::breakable_flat_joint();
     sim.settings().linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
     sim.install_flat_joints(p);
     std::vector<CrackEvent> log;
