@@ -135,8 +135,8 @@ double Simulation::critical_time_step_s() const {
     if (n == 0) return 1.0;
     const LinearParams& p = settings_.linear;
     // Stiffness sums from the geometric overlaps of the candidate pairs and the joints (no dependence on flags).
-    auto ball_ball = [&](std::uint32_t k, std::uint32_t self, double& kt, double& kr) {
-        const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
+    // The linear stiffness of pair (i, j) (i its first ball) on ball `self`, when the two overlap.
+    auto ball_ball = [&](std::uint32_t i, std::uint32_t j, std::uint32_t self, double& kt, double& kr) {
         const double dist = norm(balls_.position[j] - balls_.position[i]);
         const double ri = balls_.radius[i], rj = balls_.radius[j];
         if (dist >= ri + rj) return;
@@ -154,7 +154,7 @@ double Simulation::critical_time_step_s() const {
         const auto self = static_cast<std::uint32_t>(i);
         if (i + 1 < adjacency_.offsets.size())
             for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e)
-                ball_ball(adjacency_.entries[e] >> 1, self, kt, kr);
+                ball_ball(contacts_.ball1[adjacency_.entries[e] >> 1], contacts_.ball2[adjacency_.entries[e] >> 1], self, kt, kr);
         if (i + 1 < wall_adjacency_.offsets.size())
             for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
                 const std::uint32_t k = wall_adjacency_.entries[e];
@@ -183,12 +183,7 @@ double Simulation::critical_time_step_s() const {
                 kr += kn * area * rj * rj / 4.0 + ks * area * rj * rj / 2.0 + ks * area * lever * lever;
                 // An overlapping joined pair also counts the linear contact's stiffness, as any overlapping
                 // pair does (the contact table leaves joined pairs out): a bound, not the law in force.
-                if (gap < 0.0) {
-                    const double kn_linear = linear_normal_stiffness(p, std::min(r, balls_.radius[other]), r + balls_.radius[other]);
-                    const double ks_linear = kn_linear / p.stiffness_ratio;
-                    kt += std::max(kn_linear, ks_linear);
-                    kr += ks_linear * lever * lever;
-                }
+                ball_ball(joints_.ball1[k], joints_.ball2[k], self, kt, kr);
             }
         // A ball without contacts is given one nominal contact with a like ball.
         const double kn_nominal = linear_normal_stiffness(p, r, 2.0 * r);
@@ -310,8 +305,7 @@ void Simulation::gather_forces() {
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
         const BallContacts& c = contacts_;
-        const std::uint32_t contacts_end = i + 1 < adjacency_.offsets.size() ? adjacency_.offsets[i + 1] : 0;
-        for (std::uint32_t e = contacts_end > 0 ? adjacency_.offsets[i] : 0; e < contacts_end; ++e) {
+        for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t entry = adjacency_.entries[e];
             const std::uint32_t k = entry >> 1;
             if (!c.touching[k]) continue;
