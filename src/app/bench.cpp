@@ -6,6 +6,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "contact/flat_joint_isa.hpp"
 #include "core/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
@@ -138,6 +139,13 @@ Simulation bonded_bench(const BenchOptions& o) {
 nlohmann::json run_bench(const BenchOptions& o) {
     using Clock = std::chrono::steady_clock;
     set_thread_count(o.threads);
+    const KernelIsa widest = flat_joint_intact_isa();
+    if (!o.kernel_isa.empty()) {
+        const KernelIsa isa = o.kernel_isa == "v4" ? KernelIsa::X86_64_V4
+                              : o.kernel_isa == "v3" ? KernelIsa::X86_64_V3 : KernelIsa::Base;
+        if (!set_flat_joint_intact_isa(isa))
+            throw InputError(o.kernel_isa, 0, "--kernel-isa", "this CPU or build has no such kernel instance (base always runs)");
+    }
     const auto setup_start = Clock::now();
     Simulation sim = o.model == "flat_joint" ? bonded_bench(o) : linear_bench(o);
     sim.run(50);  // warm-up: contacts formed, caches warm
@@ -158,6 +166,8 @@ nlohmann::json run_bench(const BenchOptions& o) {
     const double n = static_cast<double>(sim.balls().size());
     nlohmann::json j;
     j["model"] = o.model;
+    j["kernel_isa"] = isa_name(flat_joint_intact_isa());
+    set_flat_joint_intact_isa(widest);
     j["balls"] = sim.balls().size();
     j["steps"] = o.steps;
     j["threads"] = thread_count();

@@ -1,224 +1,103 @@
 // The intact-joint kernel (flat_joint.hpp): the joint step of several whole joints at once, in SIMD lanes.
-//
-// Every arithmetic expression below is the one of the reference path (Simulation::compute_joint_forces's
-// kinematics, ContactFrameRotation, flat_joint_step and the moment transfer to the ball centres), in the
-// same order, and the build compiles without floating-point contraction; so each lane gives the
-// reference's bits, whatever the vector width the CPU runs it at. What is left out is only what an intact
-// joint never needs: the broken and unbonded elements, the event log, the divisions of the strength
-// checks (done on N and A instead of σ = N/A, with a margin that hands the joint back to the reference
-// path whenever the two could disagree), and the large-rotation branch of the frame rotation.
+// Its body is flat_joint_intact_kernel.inl, compiled here once per instruction set; this file picks the
+// instance the CPU can run.
 #include <algorithm>
 #include <cstdint>
 
 #define CRUSHLAB_LANE inline __attribute__((always_inline))
 
 #include "contact/flat_joint.hpp"
+#include "contact/flat_joint_isa.hpp"
 
 // The lane helpers below pass GCC vectors by value inside this file only; their ABI does not matter.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace crushlab {
-namespace {
-
-constexpr int L = kJointLanes;
-
-// One double for every lane: a GCC vector, which the compiler maps on the widest registers the clone's ISA
-// has (one AVX-512 register, two AVX2 or four SSE2 registers). Arithmetic is lane by lane, IEEE, with no
-// contraction: each lane rounds exactly as the scalar reference does.
-typedef double Pack __attribute__((vector_size(sizeof(double) * L)));
-struct Pack3 {
-    Pack x, y, z;
-};
-struct Pack2 {
-    Pack x, y;
-};
-
-CRUSHLAB_LANE Pack3 operator+(const Pack3& a, const Pack3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-CRUSHLAB_LANE Pack3 operator-(const Pack3& a, const Pack3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-CRUSHLAB_LANE Pack3 operator*(const Pack3& a, const Pack& s) { return {a.x * s, a.y * s, a.z * s}; }
-CRUSHLAB_LANE Pack3 operator*(const Pack3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-CRUSHLAB_LANE Pack3 operator/(const Pack3& a, const Pack& s) { return {a.x / s, a.y / s, a.z / s}; }
-CRUSHLAB_LANE Pack dot(const Pack3& a, const Pack3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-CRUSHLAB_LANE Pack3 cross(const Pack3& a, const Pack3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-CRUSHLAB_LANE Pack norm2(const Pack3& a) { return dot(a, a); }
-CRUSHLAB_LANE Pack sqrt(const Pack& v) {
-    Pack r;
-    for (int l = 0; l < L; ++l) r[l] = __builtin_sqrt(v[l]);
-    return r;
-}
-CRUSHLAB_LANE Pack norm(const Pack3& a) { return sqrt(norm2(a)); }
-// Lane-wise choice: mask lanes are all-ones (true) or zero (false), as comparisons of Packs give them.
-typedef long long Mask __attribute__((vector_size(sizeof(double) * L)));
-CRUSHLAB_LANE Pack3 select(const Mask& m, const Pack3& a, const Pack3& b) {
-    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
-}
-
-CRUSHLAB_LANE void put(Pack3& p, int l, const Vec3& v) { p.x[l] = v.x; p.y[l] = v.y; p.z[l] = v.z; }
-CRUSHLAB_LANE void put(Pack2& p, int l, const Vec2& v) { p.x[l] = v.x; p.y[l] = v.y; }
-CRUSHLAB_LANE Vec3 lane(const Pack3& p, int l) { return {p.x[l], p.y[l], p.z[l]}; }
-CRUSHLAB_LANE Vec2 lane(const Pack2& p, int l) { return {p.x[l], p.y[l]}; }
-
-// A handed-back lane: an element within this relative distance of a strength goes to the reference.
-constexpr double kStrengthMargin = 1e-9;
-
-// Function multi-versioning: the kernel is compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the base ISA,
-// and the loader picks the widest the CPU has. Without contraction every version rounds alike.
+// One instance of the kernel per instruction set, picked once at run time by what the CPU has. Each is
+// compiled under its own target (not with target_clones, which lowers the vector comparisons for the base
+// ISA before cloning). Without contraction every instance rounds alike: the choice changes no bits.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CRUSHLAB_NO_CLONES)
-#define CRUSHLAB_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define CRUSHLAB_KERNEL_CLONES
+#define CRUSHLAB_MULTI_ISA 1
 #endif
 
-CRUSHLAB_KERNEL_CLONES
-std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b, double dt,
-                           double stiffness_ratio, std::uint8_t* delete_joint) {
-    const int elements = t.elements_per_joint;
-    const FlatJointElement* unit = t.unit_elements.data();
+namespace crushlab {
 
-    // Gather: lanes past `count` repeat the first joint and are never written back.
-    Pack3 p_i, p_j, v_i, v_j, w_i, w_j, n_old, axis_old;
-    Pack r_i, r_j, radius, kn, sigma_c, cohesion, tan_phi, gap_old;
-    Pack2 bend_old, slide_old;
-    Pack2 shear_old[kIntactMaxElements];
-    for (int l = 0; l < L; ++l) {
-        const std::size_t k = joint[l < count ? l : 0];
-        const std::uint32_t i = t.ball1[k], j = t.ball2[k];
-        put(p_i, l, b.position[i]); put(p_j, l, b.position[j]);
-        put(v_i, l, b.velocity[i]); put(v_j, l, b.velocity[j]);
-        put(w_i, l, b.spin[i]); put(w_j, l, b.spin[j]);
-        r_i[l] = b.radius[i]; r_j[l] = b.radius[j];
-        put(n_old, l, t.normal[k]); put(axis_old, l, t.axis1[k]);
-        radius[l] = t.radius_m[k]; kn[l] = t.normal_stiffness[k];
-        sigma_c[l] = t.tensile_strength_pa[k]; cohesion[l] = t.cohesion_pa[k]; tan_phi[l] = t.tan_friction_angle[k];
-        gap_old[l] = t.surface_gap_m[k];
-        put(bend_old, l, t.bend_rad[k]); put(slide_old, l, t.shear_displacement_m[k]);
-        const Vec2* shears = t.element_shear_n.data() + t.element(k, 0);
-        for (int e = 0; e < elements; ++e) put(shear_old[e], l, shears[e]);
+#ifdef CRUSHLAB_MULTI_ISA
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v4")
+namespace intact_v4 {
+#define CRUSHLAB_INTACT_LANES 8  // one AVX-512 register
+#include "contact/flat_joint_intact_kernel.inl"
+}  // namespace intact_v4
+#pragma GCC pop_options
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v3")
+namespace intact_v3 {
+#undef CRUSHLAB_INTACT_LANES
+#define CRUSHLAB_INTACT_LANES 4  // one AVX2 register
+#include "contact/flat_joint_intact_kernel.inl"
+}  // namespace intact_v3
+#pragma GCC pop_options
+#endif
+namespace intact_base {
+#undef CRUSHLAB_INTACT_LANES
+#define CRUSHLAB_INTACT_LANES 2  // one SSE2 register
+#include "contact/flat_joint_intact_kernel.inl"
+}  // namespace intact_base
+
+namespace {
+
+using IntactKernel = std::uint32_t (*)(JointTable&, const std::uint32_t*, int, const JointBallView&, double, double,
+                                       std::uint8_t*);
+
+IntactKernel kernel_for(KernelIsa isa) {
+    switch (isa) {
+#ifdef CRUSHLAB_MULTI_ISA
+        case KernelIsa::X86_64_V4: return intact_v4::intact_steps;
+        case KernelIsa::X86_64_V3: return intact_v3::intact_steps;
+#endif
+        default: return intact_base::intact_steps;
     }
+}
 
-    // Kinematics (the engine's reference path).
-    const Pack3 d = p_j - p_i;
-    const Pack dist = norm(d);
-    const Pack3 n = d * (1.0 / dist);
-    const Pack g = dist - r_i - r_j;
-    const Pack3 xc = p_i + n * (r_i + 0.5 * g);
-    const Pack3 arm_i = xc - p_i, arm_j = xc - p_j;  // from the ball centres to the contact point
-    const Pack3 vrel = (v_j + cross(w_j, arm_j)) - (v_i + cross(w_i, arm_i));
-    const Pack3 step_disp = vrel * dt;
-    const Pack dn = dot(step_disp, n);
-    const Pack3 rotation = (w_j - w_i) * dt;
-    const Pack twist_angle = dot(rotation, n);
-    const Pack3 shear_inc = step_disp - n * dn;
-    const Pack3 bend_inc = rotation - n * twist_angle;
-    const Pack3 mean = (w_i + w_j) * (0.5 * dt);
+KernelIsa widest_isa() {
+#ifdef CRUSHLAB_MULTI_ISA
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) return KernelIsa::X86_64_V4;
+    if (__builtin_cpu_supports("x86-64-v3")) return KernelIsa::X86_64_V3;
+#endif
+    return KernelIsa::Base;
+}
 
-    // ContactFrameRotation, small-spin branch (Taylor factors); no spin leaves the vectors as they are.
-    const Pack theta2 = norm2(mean);
-    const Pack c_s = 1.0 - theta2 * (0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0)));
-    const Pack sinc = 1.0 - theta2 * (1.0 / 6.0 - theta2 * (1.0 / 120.0));
-    const Pack versine = 0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0));
-    const Mask spins = theta2 > 0.0;
-    const Pack3 spun_normal =
-        select(spins, n_old * c_s + cross(mean, n_old) * sinc + mean * (dot(mean, n_old) * versine), n_old);
-    const Pack3 tilt_axis = cross(spun_normal, n);
-    const Pack tilt_cos = dot(spun_normal, n);
-    const Pack tilt_scale = 1.0 / (1.0 + tilt_cos);
-    const Pack3 spun_axis =
-        select(spins, axis_old * c_s + cross(mean, axis_old) * sinc + mean * (dot(mean, axis_old) * versine), axis_old);
-    const Pack3 carried =
-        spun_axis * tilt_cos + cross(tilt_axis, spun_axis) + tilt_axis * (dot(tilt_axis, spun_axis) * tilt_scale);
-    const Pack3 planar = carried - n * dot(carried, n);
-    const Pack3 t1 = planar / norm(planar);
-    const Pack3 t2 = cross(n, t1);
-    // The reference's other branches (a spin over 1e-3 rad, a normal turned over, coincident or
-    // non-finite balls) are not taken here: such lanes are handed back.
-    Mask bad = !(dist > 0.0 && theta2 < 1e-6 && tilt_cos > -1.0 + 1e-15);
-
-    const Pack2 bend{bend_old.x + dot(bend_inc, t1), bend_old.y + dot(bend_inc, t2)};
-    const Pack2 shear_step{dot(shear_inc, t1), dot(shear_inc, t2)};
-    const Pack2 slide{slide_old.x + shear_step.x, slide_old.y + shear_step.y};
-    const Pack gap = gap_old + dn;
-    const Pack ks = kn / stiffness_ratio;
-    const Pack slope_a = -bend.y * radius, slope_c = bend.x * radius;
-    const Pack r2 = radius * radius, r3 = r2 * radius;
-    const Pack twist = twist_angle * radius;
-
-    // Elements, summed in element order as in flat_joint_step.
-    Pack2 shear_new[kIntactMaxElements];
-    Pack normal_new[kIntactMaxElements];
-    Pack2 shear_sum{};
-    Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{};
-    for (int e = 0; e < elements; ++e) {
-        const FlatJointElement& u = unit[e];
-        const Pack area = u.area_m2 * r2;
-        const Pack cx = u.centroid_x_m * radius, cy = u.centroid_y_m * radius;
-        const Pack ksa = ks * area;
-        const Pack2 shear{shear_old[e].x - (shear_step.x - u.centroid_y_m * twist) * ksa,
-                          shear_old[e].y - (shear_step.y + u.centroid_x_m * twist) * ksa};
-        // full_gap_integral on the unit layout, then scaled.
-        const Pack gap_area = u.area_m2 * (gap + slope_a * u.centroid_x_m + slope_c * u.centroid_y_m);
-        const Pack gap_mx = gap * u.area_m2 * u.centroid_x_m + slope_a * u.i_xx_m4 + slope_c * u.i_xy_m4;
-        const Pack gap_my = gap * u.area_m2 * u.centroid_y_m + slope_a * u.i_xy_m4 + slope_c * u.i_yy_m4;
-        const Pack nf = kn * gap_area * r2;
-        const Pack mx = kn * gap_mx * r3;
-        const Pack my = kn * gap_my * r3;
-        // Tension: σ = N/A > σ_c; shear: τ = |S|/A > c − σ·tan φ. Checked on N and A; an element within the
-        // margin of either goes to the reference, which decides.
-        const Pack tensile_limit = sigma_c * area;
-        const Pack shear_limit = cohesion * area - nf * tan_phi;
-        const Pack shear2 = shear.x * shear.x + shear.y * shear.y;
-        bad |= nf > tensile_limit - kStrengthMargin * tensile_limit;
-        bad |= shear_limit <= kStrengthMargin * cohesion * area;
-        bad |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
-        shear_new[e] = shear;
-        normal_new[e] = nf;
-        shear_sum.x += shear.x;
-        shear_sum.y += shear.y;
-        normal_sum += nf;
-        moment_x += mx;
-        moment_y += my;
-        moment_n += cx * shear.y - cy * shear.x;
-    }
-
-    // Force and moments on the balls, about their centres; the shear-displacement deletion rule.
-    const Pack3 force = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
-    const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
-    const Pack3 moment2 = m_xc + cross(arm_j, force);
-    const Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
-
-    // Scatter the lanes that stayed intact; hand back the others untouched.
-    std::uint32_t handed_back = 0;
-    for (int l = 0; l < count; ++l) {
-        if (bad[l]) {
-            handed_back |= 1u << l;
-            continue;
-        }
-        const std::size_t k = joint[l];
-        t.normal[k] = lane(n, l);
-        t.axis1[k] = lane(t1, l);
-        t.bend_rad[k] = lane(bend, l);
-        t.shear_displacement_m[k] = lane(slide, l);
-        t.surface_gap_m[k] = gap[l];
-        const std::size_t first = t.element(k, 0);
-        for (int e = 0; e < elements; ++e) {
-            const std::size_t slot = first + static_cast<std::size_t>(e);
-            t.element_shear_n[slot] = lane(shear_new[e], l);
-            t.element_normal_n[slot] = normal_new[e][l];
-        }
-        t.force[k] = lane(force, l);
-        t.moment2[k] = lane(moment2, l);
-        delete_joint[l] = remove[l] != 0;
-    }
-    return handed_back;
+struct KernelChoice {
+    KernelIsa isa;
+    IntactKernel kernel;
+};
+KernelChoice& choice() {
+    static KernelChoice c{widest_isa(), kernel_for(widest_isa())};
+    return c;
 }
 
 }  // namespace
 
+KernelIsa flat_joint_intact_isa() { return choice().isa; }
+
+const char* isa_name(KernelIsa isa) {
+    switch (isa) {
+        case KernelIsa::X86_64_V4: return "v4";
+        case KernelIsa::X86_64_V3: return "v3";
+        default: return "base";
+    }
+}
+
+bool set_flat_joint_intact_isa(KernelIsa isa) {
+    if (static_cast<int>(isa) > static_cast<int>(widest_isa())) return false;
+    choice() = {isa, kernel_for(isa)};
+    return true;
+}
+
 std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
                                       double dt, double stiffness_ratio, std::uint8_t* delete_joint) {
-    return intact_steps(t, joints, std::clamp(count, 1, L), balls, dt, stiffness_ratio, delete_joint);
+    return choice().kernel(t, joints, std::clamp(count, 1, kJointLanes), balls, dt, stiffness_ratio, delete_joint);
 }
 
 }  // namespace crushlab

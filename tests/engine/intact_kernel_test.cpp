@@ -2,6 +2,7 @@
 // bits, step for step, on bonded random packings that are squeezed until their joints break.
 #include <gtest/gtest.h>
 
+#include "contact/flat_joint_isa.hpp"
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
@@ -105,6 +106,26 @@ TEST(IntactKernel, GivesTheReferenceBitsForOtherLayoutsAndTwoThreads) {
     EXPECT_GT(fast.intact_steps, 1500u * 1000u);
     expect_same(fast, ref);
     set_thread_count(1);
+}
+
+// Each instruction-set instance of the kernel this CPU can run (the base one always) against the reference:
+// no contraction anywhere, so the vector width changes no bits.
+TEST(IntactKernel, EveryInstructionSetGivesTheReferenceBits) {
+    set_thread_count(1);
+    const SqueezeResult ref = squeeze(true, 1, 3, 1500);
+    const KernelIsa widest = flat_joint_intact_isa();
+    int instances = 0;
+    for (KernelIsa isa : {KernelIsa::Base, KernelIsa::X86_64_V3, KernelIsa::X86_64_V4}) {
+        if (!set_flat_joint_intact_isa(isa)) continue;
+        SCOPED_TRACE("instruction set level " + std::to_string(static_cast<int>(isa)));
+        ++instances;
+        EXPECT_EQ(flat_joint_intact_isa(), isa);
+        const SqueezeResult fast = squeeze(false, 1, 3, 1500);
+        EXPECT_GT(fast.intact_steps, 1500u * 1000u);
+        expect_same(fast, ref);
+    }
+    EXPECT_TRUE(set_flat_joint_intact_isa(widest));
+    EXPECT_GE(instances, 1);
 }
 
 }  // namespace

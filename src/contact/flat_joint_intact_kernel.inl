@@ -1,0 +1,349 @@
+// The intact-joint kernel's body. flat_joint_intact.cpp includes it once per instruction set, each time in
+// its own namespace, under its own `#pragma GCC target` and with its own lane count; it includes nothing
+// itself. Every function here is defined under that target, so the vector comparisons, selections and
+// permutations become the ISA's own instructions (target_clones would lower them for the base ISA first).
+//
+// Every arithmetic expression below is the one of the reference path (Simulation::compute_joint_forces's
+// kinematics, ContactFrameRotation, flat_joint_step and the moment transfer to the ball centres), in the
+// same order, and the build compiles without floating-point contraction; so each lane gives the
+// reference's bits, whatever the vector width. What is left out is only what an intact joint never needs:
+// the broken and unbonded elements, the event log, the divisions of the strength checks (done on N and A
+// instead of σ = N/A, with a margin that hands the joint back to the reference path whenever the two could
+// disagree), and the large-rotation branch of the frame rotation.
+
+// Lanes per vector: the instance's register width in doubles (CRUSHLAB_INTACT_LANES, set before the
+// include), so that the comparisons and permutations are single instructions of the ISA.
+constexpr int L = CRUSHLAB_INTACT_LANES;
+static_assert(kJointLanes % L == 0, "the engine's groups split into whole vectors");
+
+// One double for every lane: a GCC vector of one register of the instance's ISA. Arithmetic is lane by
+// lane, IEEE, with no contraction: each lane rounds exactly as the scalar reference does.
+typedef double Pack __attribute__((vector_size(sizeof(double) * L)));
+struct Pack3 {
+    Pack x, y, z;
+};
+struct Pack2 {
+    Pack x, y;
+};
+
+CRUSHLAB_LANE Pack3 operator+(const Pack3& a, const Pack3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+CRUSHLAB_LANE Pack3 operator-(const Pack3& a, const Pack3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+CRUSHLAB_LANE Pack3 operator*(const Pack3& a, const Pack& s) { return {a.x * s, a.y * s, a.z * s}; }
+CRUSHLAB_LANE Pack3 operator*(const Pack3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+CRUSHLAB_LANE Pack3 operator/(const Pack3& a, const Pack& s) { return {a.x / s, a.y / s, a.z / s}; }
+CRUSHLAB_LANE Pack dot(const Pack3& a, const Pack3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+CRUSHLAB_LANE Pack3 cross(const Pack3& a, const Pack3& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+CRUSHLAB_LANE Pack norm2(const Pack3& a) { return dot(a, a); }
+CRUSHLAB_LANE Pack sqrt(const Pack& v) {
+    Pack r;
+    for (int l = 0; l < L; ++l) r[l] = __builtin_sqrt(v[l]);
+    return r;
+}
+CRUSHLAB_LANE Pack norm(const Pack3& a) { return sqrt(norm2(a)); }
+// Lane-wise choice: mask lanes are all-ones (true) or zero (false), as comparisons of Packs give them.
+typedef long long Mask __attribute__((vector_size(sizeof(double) * L)));
+typedef Mask Index;  // lane numbers for __builtin_shuffle
+CRUSHLAB_LANE Pack3 select(const Mask& m, const Pack3& a, const Pack3& b) {
+    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
+}
+
+CRUSHLAB_LANE void put(Pack3& p, int l, const Vec3& v) { p.x[l] = v.x; p.y[l] = v.y; p.z[l] = v.z; }
+CRUSHLAB_LANE void put(Pack2& p, int l, const Vec2& v) { p.x[l] = v.x; p.y[l] = v.y; }
+CRUSHLAB_LANE Vec3 lane(const Pack3& p, int l) { return {p.x[l], p.y[l], p.z[l]}; }
+CRUSHLAB_LANE Vec2 lane(const Pack2& p, int l) { return {p.x[l], p.y[l]}; }
+
+// Contiguous lanes. When the lanes hold L consecutive joints, each per-joint array is read and written as
+// whole vectors: a field of S doubles per joint (a Vec3: S = 3) spans S packs, which permutations spread
+// into S component packs and back. No value passes through a lane-by-lane staging store, and no value
+// changes: the path moves bits, it computes nothing.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec2) == 2 * sizeof(double), "packed vectors");
+
+CRUSHLAB_LANE Pack load(const void* at) {
+    Pack p;
+    __builtin_memcpy(&p, at, sizeof p);
+    return p;
+}
+CRUSHLAB_LANE void store(void* at, const Pack& p) { __builtin_memcpy(at, &p, sizeof p); }
+
+// Lane l of the result takes value S·l + C of the packs laid end to end, for the lanes pack Q holds, and
+// keeps `out` elsewhere (the index vector is a constant once the loop is unrolled).
+template <int S, int C, int Q>
+CRUSHLAB_LANE Pack take_lanes(const Pack& out, const Pack& in) {
+    Index m;
+    for (int l = 0; l < L; ++l) {
+        const int f = S * l + C;
+        m[l] = f / L == Q ? L + f % L : l;
+    }
+    return __builtin_shuffle(out, in, m);
+}
+template <int S, int C, int Q>
+CRUSHLAB_LANE Pack component(const Pack* flat, const Pack& out) {
+    const Pack next = take_lanes<S, C, Q>(out, flat[Q]);
+    if constexpr (Q < (S * (L - 1) + C) / L) return component<S, C, Q + 1>(flat, next);
+    else return next;
+}
+/// comp[C][l] = value S·l + C of the S packs `flat` (a stride-S deinterleave).
+template <int S, int C = 0>
+CRUSHLAB_LANE void deinterleave(const Pack* flat, Pack* comp) {
+    comp[C] = component<S, C, C / L>(flat, Pack{});
+    if constexpr (C + 1 < S) deinterleave<S, C + 1>(flat, comp);
+}
+// Value j of flat pack Q is component (Q·L + j) mod S of lane (Q·L + j) / S: the inverse.
+template <int S, int Q, int C>
+CRUSHLAB_LANE Pack put_lanes(const Pack* comp, const Pack& out) {
+    Index m;
+    for (int j = 0; j < L; ++j) {
+        const int f = Q * L + j;
+        m[j] = f % S == C ? L + f / S : j;
+    }
+    const Pack next = __builtin_shuffle(out, comp[C], m);
+    if constexpr (C + 1 < S) return put_lanes<S, Q, C + 1>(comp, next);
+    else return next;
+}
+template <int S, int Q = 0>
+CRUSHLAB_LANE void interleave(const Pack* comp, Pack* flat) {
+    flat[Q] = put_lanes<S, Q, 0>(comp, Pack{});
+    if constexpr (Q + 1 < S) interleave<S, Q + 1>(comp, flat);
+}
+/// The S-double fields of joints k0 … k0 + L − 1, from `at` (joint k0's first double), as S components.
+template <int S>
+CRUSHLAB_LANE void load_fields(const void* at, Pack* comp) {
+    Pack flat[S];
+    for (int q = 0; q < S; ++q) flat[q] = load(static_cast<const char*>(at) + q * sizeof(Pack));
+    deinterleave<S>(flat, comp);
+}
+template <int S>
+CRUSHLAB_LANE void store_fields(void* at, const Pack* comp) {
+    Pack flat[S];
+    interleave<S>(comp, flat);
+    for (int q = 0; q < S; ++q) store(static_cast<char*>(at) + q * sizeof(Pack), flat[q]);
+}
+CRUSHLAB_LANE Pack3 load_vec3(const Vec3* at) {
+    Pack c[3];
+    load_fields<3>(at, c);
+    return {c[0], c[1], c[2]};
+}
+CRUSHLAB_LANE Pack2 load_vec2(const Vec2* at) {
+    Pack c[2];
+    load_fields<2>(at, c);
+    return {c[0], c[1]};
+}
+CRUSHLAB_LANE void store_vec3(Vec3* at, const Pack3& v) {
+    const Pack c[3] = {v.x, v.y, v.z};
+    store_fields<3>(at, c);
+}
+CRUSHLAB_LANE void store_vec2(Vec2* at, const Pack2& v) {
+    const Pack c[2] = {v.x, v.y};
+    store_fields<2>(at, c);
+}
+
+// A handed-back lane: an element within this relative distance of a strength goes to the reference.
+constexpr double kStrengthMargin = 1e-9;
+
+// The kernel for E elements per joint (E = 0: the table's count, known at run time only). With E known,
+// the element arrays of consecutive joints move as whole vectors too.
+template <int E>
+CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b,
+                                        double dt, double stiffness_ratio, std::uint8_t* delete_joint) {
+    const int elements = E > 0 ? E : t.elements_per_joint;
+    const FlatJointElement* unit = t.unit_elements.data();
+    // The queue is in ascending joint order: L lanes spanning L − 1 are L consecutive joints.
+    const bool contiguous = E > 0 && count == L && joint[L - 1] == joint[0] + (L - 1);
+    const std::size_t k0 = joint[0];
+
+    // Gather: lanes past `count` repeat the first joint and are never written back. The balls are
+    // gathered lane by lane; the joint's own arrays too unless the lanes are consecutive joints.
+    Pack3 p_i, p_j, v_i, v_j, w_i, w_j, n_old, axis_old;
+    Pack r_i, r_j, radius, kn, sigma_c, cohesion, tan_phi, gap_old;
+    Pack2 bend_old, slide_old;
+    Pack2 shear_old[kIntactMaxElements];
+    for (int l = 0; l < L; ++l) {
+        const std::size_t k = joint[l < count ? l : 0];
+        const std::uint32_t i = t.ball1[k], j = t.ball2[k];
+        put(p_i, l, b.position[i]); put(p_j, l, b.position[j]);
+        put(v_i, l, b.velocity[i]); put(v_j, l, b.velocity[j]);
+        put(w_i, l, b.spin[i]); put(w_j, l, b.spin[j]);
+        r_i[l] = b.radius[i]; r_j[l] = b.radius[j];
+        if (contiguous) continue;
+        put(n_old, l, t.normal[k]); put(axis_old, l, t.axis1[k]);
+        radius[l] = t.radius_m[k]; kn[l] = t.normal_stiffness[k];
+        sigma_c[l] = t.tensile_strength_pa[k]; cohesion[l] = t.cohesion_pa[k]; tan_phi[l] = t.tan_friction_angle[k];
+        gap_old[l] = t.surface_gap_m[k];
+        put(bend_old, l, t.bend_rad[k]); put(slide_old, l, t.shear_displacement_m[k]);
+        const Vec2* shears = t.element_shear_n.data() + t.element(k, 0);
+        for (int e = 0; e < elements; ++e) put(shear_old[e], l, shears[e]);
+    }
+    if constexpr (E > 0) {
+        if (contiguous) {
+            n_old = load_vec3(&t.normal[k0]);
+            axis_old = load_vec3(&t.axis1[k0]);
+            radius = load(&t.radius_m[k0]);
+            kn = load(&t.normal_stiffness[k0]);
+            sigma_c = load(&t.tensile_strength_pa[k0]);
+            cohesion = load(&t.cohesion_pa[k0]);
+            tan_phi = load(&t.tan_friction_angle[k0]);
+            gap_old = load(&t.surface_gap_m[k0]);
+            bend_old = load_vec2(&t.bend_rad[k0]);
+            slide_old = load_vec2(&t.shear_displacement_m[k0]);
+            Pack c[2 * E];
+            load_fields<2 * E>(&t.element_shear_n[t.element(k0, 0)], c);
+            for (int e = 0; e < E; ++e) shear_old[e] = {c[2 * e], c[2 * e + 1]};
+        }
+    }
+
+    // Kinematics (the engine's reference path).
+    const Pack3 d = p_j - p_i;
+    const Pack dist = norm(d);
+    const Pack3 n = d * (1.0 / dist);
+    const Pack g = dist - r_i - r_j;
+    const Pack3 xc = p_i + n * (r_i + 0.5 * g);
+    const Pack3 arm_i = xc - p_i, arm_j = xc - p_j;  // from the ball centres to the contact point
+    const Pack3 vrel = (v_j + cross(w_j, arm_j)) - (v_i + cross(w_i, arm_i));
+    const Pack3 step_disp = vrel * dt;
+    const Pack dn = dot(step_disp, n);
+    const Pack3 rotation = (w_j - w_i) * dt;
+    const Pack twist_angle = dot(rotation, n);
+    const Pack3 shear_inc = step_disp - n * dn;
+    const Pack3 bend_inc = rotation - n * twist_angle;
+    const Pack3 mean = (w_i + w_j) * (0.5 * dt);
+
+    // ContactFrameRotation, small-spin branch (Taylor factors); no spin leaves the vectors as they are.
+    const Pack theta2 = norm2(mean);
+    const Pack c_s = 1.0 - theta2 * (0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0)));
+    const Pack sinc = 1.0 - theta2 * (1.0 / 6.0 - theta2 * (1.0 / 120.0));
+    const Pack versine = 0.5 - theta2 * (1.0 / 24.0 - theta2 * (1.0 / 720.0));
+    const Mask spins = theta2 > 0.0;
+    const Pack3 spun_normal =
+        select(spins, n_old * c_s + cross(mean, n_old) * sinc + mean * (dot(mean, n_old) * versine), n_old);
+    const Pack3 tilt_axis = cross(spun_normal, n);
+    const Pack tilt_cos = dot(spun_normal, n);
+    const Pack tilt_scale = 1.0 / (1.0 + tilt_cos);
+    const Pack3 spun_axis =
+        select(spins, axis_old * c_s + cross(mean, axis_old) * sinc + mean * (dot(mean, axis_old) * versine), axis_old);
+    const Pack3 carried =
+        spun_axis * tilt_cos + cross(tilt_axis, spun_axis) + tilt_axis * (dot(tilt_axis, spun_axis) * tilt_scale);
+    const Pack3 planar = carried - n * dot(carried, n);
+    const Pack3 t1 = planar / norm(planar);
+    const Pack3 t2 = cross(n, t1);
+    // The reference's other branches (a spin over 1e-3 rad, a normal turned over, coincident or
+    // non-finite balls) are not taken here: such lanes are handed back.
+    Mask bad = !(dist > 0.0 && theta2 < 1e-6 && tilt_cos > -1.0 + 1e-15);
+
+    const Pack2 bend{bend_old.x + dot(bend_inc, t1), bend_old.y + dot(bend_inc, t2)};
+    const Pack2 shear_step{dot(shear_inc, t1), dot(shear_inc, t2)};
+    const Pack2 slide{slide_old.x + shear_step.x, slide_old.y + shear_step.y};
+    const Pack gap = gap_old + dn;
+    const Pack ks = kn / stiffness_ratio;
+    const Pack slope_a = -bend.y * radius, slope_c = bend.x * radius;
+    const Pack r2 = radius * radius, r3 = r2 * radius;
+    const Pack twist = twist_angle * radius;
+
+    // Elements, summed in element order as in flat_joint_step.
+    Pack2 shear_new[kIntactMaxElements];
+    Pack normal_new[kIntactMaxElements];
+    Pack2 shear_sum{};
+    Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{};
+    for (int e = 0; e < elements; ++e) {
+        const FlatJointElement& u = unit[e];
+        const Pack area = u.area_m2 * r2;
+        const Pack cx = u.centroid_x_m * radius, cy = u.centroid_y_m * radius;
+        const Pack ksa = ks * area;
+        const Pack2 shear{shear_old[e].x - (shear_step.x - u.centroid_y_m * twist) * ksa,
+                          shear_old[e].y - (shear_step.y + u.centroid_x_m * twist) * ksa};
+        // full_gap_integral on the unit layout, then scaled.
+        const Pack gap_area = u.area_m2 * (gap + slope_a * u.centroid_x_m + slope_c * u.centroid_y_m);
+        const Pack gap_mx = gap * u.area_m2 * u.centroid_x_m + slope_a * u.i_xx_m4 + slope_c * u.i_xy_m4;
+        const Pack gap_my = gap * u.area_m2 * u.centroid_y_m + slope_a * u.i_xy_m4 + slope_c * u.i_yy_m4;
+        const Pack nf = kn * gap_area * r2;
+        const Pack mx = kn * gap_mx * r3;
+        const Pack my = kn * gap_my * r3;
+        // Tension: σ = N/A > σ_c; shear: τ = |S|/A > c − σ·tan φ. Checked on N and A; an element within the
+        // margin of either goes to the reference, which decides.
+        const Pack tensile_limit = sigma_c * area;
+        const Pack shear_limit = cohesion * area - nf * tan_phi;
+        const Pack shear2 = shear.x * shear.x + shear.y * shear.y;
+        bad |= nf > tensile_limit - kStrengthMargin * tensile_limit;
+        bad |= shear_limit <= kStrengthMargin * cohesion * area;
+        bad |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
+        shear_new[e] = shear;
+        normal_new[e] = nf;
+        shear_sum.x += shear.x;
+        shear_sum.y += shear.y;
+        normal_sum += nf;
+        moment_x += mx;
+        moment_y += my;
+        moment_n += cx * shear.y - cy * shear.x;
+    }
+
+    // Force and moments on the balls, about their centres; the shear-displacement deletion rule.
+    const Pack3 force = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
+    const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
+    const Pack3 moment2 = m_xc + cross(arm_j, force);
+    const Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
+
+    // Scatter the lanes that stayed intact; hand back the others untouched.
+    if constexpr (E > 0) {
+        bool any_bad = false;
+        for (int l = 0; l < L; ++l) any_bad = any_bad || bad[l];
+        if (contiguous && !any_bad) {
+            store_vec3(&t.normal[k0], n);
+            store_vec3(&t.axis1[k0], t1);
+            store_vec2(&t.bend_rad[k0], bend);
+            store_vec2(&t.shear_displacement_m[k0], slide);
+            store(&t.surface_gap_m[k0], gap);
+            Pack c[2 * E];
+            for (int e = 0; e < E; ++e) {
+                c[2 * e] = shear_new[e].x;
+                c[2 * e + 1] = shear_new[e].y;
+            }
+            store_fields<2 * E>(&t.element_shear_n[t.element(k0, 0)], c);
+            store_fields<E>(&t.element_normal_n[t.element(k0, 0)], normal_new);
+            store_vec3(&t.force[k0], force);
+            store_vec3(&t.moment2[k0], moment2);
+            for (int l = 0; l < L; ++l) delete_joint[l] = static_cast<std::uint8_t>(remove[l] & 1);  // lanes are 0 or −1
+            return 0;
+        }
+    }
+    std::uint32_t handed_back = 0;
+    for (int l = 0; l < count; ++l) {
+        if (bad[l]) {
+            handed_back |= 1u << l;
+            continue;
+        }
+        const std::size_t k = joint[l];
+        t.normal[k] = lane(n, l);
+        t.axis1[k] = lane(t1, l);
+        t.bend_rad[k] = lane(bend, l);
+        t.shear_displacement_m[k] = lane(slide, l);
+        t.surface_gap_m[k] = gap[l];
+        const std::size_t first = t.element(k, 0);
+        for (int e = 0; e < elements; ++e) {
+            const std::size_t slot = first + static_cast<std::size_t>(e);
+            t.element_shear_n[slot] = lane(shear_new[e], l);
+            t.element_normal_n[slot] = normal_new[e][l];
+        }
+        t.force[k] = lane(force, l);
+        t.moment2[k] = lane(moment2, l);
+        delete_joint[l] = remove[l] != 0;
+    }
+    return handed_back;
+}
+
+// The paper's layout (N_r·N_α = 1·3) gets its own instance, with the element arrays moved as vectors;
+// every other layout the run-time one.
+// The engine's group of up to kJointLanes joints goes through in vectors of L.
+std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b, double dt,
+                           double stiffness_ratio, std::uint8_t* delete_joint) {
+    std::uint32_t handed_back = 0;
+    for (int g = 0; g < count; g += L) {
+        const int n = count - g < L ? count - g : L;
+        const std::uint32_t back =
+            t.elements_per_joint == 3
+                ? intact_body<3>(t, joint + g, n, b, dt, stiffness_ratio, delete_joint + g)
+                : intact_body<0>(t, joint + g, n, b, dt, stiffness_ratio, delete_joint + g);
+        handed_back |= back << g;
+    }
+    return handed_back;
+}
