@@ -10,7 +10,9 @@ axis) and RUN_DIR/plots/sections.png: the cross-section through the loading axis
 ball radii thick) at each load stage the run reached and after failure, the balls of the latest snapshot
 (snapshots/*.csv) and the cracks so far (cracks.csv) in two colours, tension and shear; after failure the
 balls are coloured by fragment; and for the ball-plane test RUN_DIR/plots/velocity.png: the velocity field
-in that slab just after failure relative to the sphere's mean, with the cone core marked. Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
+in that slab just after failure relative to the sphere's mean, with the cone core marked, and
+RUN_DIR/plots/intact_bonds.png: the whole joints per ball against distance from the loading axis and
+depth under the top plate, after failure and at the end (the cone of intact bonds looked at directly). Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
 lacks its inputs."""
 import csv
 import json
@@ -225,6 +227,56 @@ def velocity(run, s):
     return True
 
 
+def intact_bonds(run, s):
+    """The cone of intact bonds under the plate (the paper's Figure 17), looked at directly: for each
+    snapshot with a joint table (after failure, final), the whole joints (every element bonded) per ball,
+    averaged over rings around the loading axis, against the distance from the axis and the depth under
+    the top plate, for the upper half of the sphere. A cone of intact material shows as a bright region
+    under the plate with a dark rim."""
+    import numpy as np
+
+    snaps = [x for x in s.get("outputs", {}).get("snapshots", []) if x.get("label") in ("failure", "final")]
+    panels = []
+    for snap in snaps:
+        joints_csv = os.path.join(run, os.path.dirname(snap["csv"]), "joints_%s.csv" % snap["label"])
+        if s.get("test") != "ball_plane" or not os.path.isfile(joints_csv):
+            continue
+        balls = read_csv(os.path.join(run, snap["csv"]))
+        index = {r["id"]: k for k, r in enumerate(balls)}
+        x = np.array([[float(r["x_m"]), float(r["y_m"]), float(r["z_m"]), float(r["radius_m"])] for r in balls])
+        whole = np.zeros(len(balls))
+        for j in read_csv(joints_csv):
+            if j["bonded_elements"] == j["elements"]:
+                whole[index[j["ball1_id"]]] += 1
+                whole[index[j["ball2_id"]]] += 1
+        centre = x[:, :2].mean(axis=0)
+        r = 1e3 * np.hypot(x[:, 0] - centre[0], x[:, 1] - centre[1])
+        depth = 1e3 * ((x[:, 2] + x[:, 3]).max() - x[:, 2])
+        panels.append((snap, r, depth, whole))
+    if not panels:
+        return False
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.5), dpi=110, squeeze=False)
+    for ax, (snap, r, depth, whole) in zip(axes.flat, panels):
+        half = 0.5 * depth.max()
+        edges_r = np.arange(0.0, r.max() + 1.0, 1.0)
+        edges_d = np.arange(0.0, half + 1.0, 1.0)
+        total, _, _ = np.histogram2d(depth, r, bins=(edges_d, edges_r), weights=whole)
+        count, _, _ = np.histogram2d(depth, r, bins=(edges_d, edges_r))
+        mean = np.where(count >= 3, total / np.maximum(count, 1), np.nan)
+        image = ax.pcolormesh(edges_r, edges_d, mean, cmap="viridis", vmin=0.0, shading="flat")
+        fig.colorbar(image, ax=ax, label="whole joints per ball")
+        ax.invert_yaxis()
+        ax.set_aspect("equal")
+        ax.set_xlabel("distance from the loading axis (mm)")
+        ax.set_ylabel("depth under the top plate (mm)")
+        ax.set_title("%s: step %d, %.3g kN\nwhole joints per ball, mean over the sphere %.2f"
+                     % (snap["label"], snap["step"], 1e-3 * snap["force_n"], whole.mean()), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run, "plots", "intact_bonds.png"))
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__, file=sys.stderr)
@@ -236,6 +288,7 @@ def main():
         cracks(run, h, s)
         extra = ", sections.png" if sections(run, s) else ""
         extra += ", velocity.png" if velocity(run, s) else ""
+        extra += ", intact_bonds.png" if intact_bonds(run, s) else ""
         print("wrote %s/plots/curve.png, cracks.png%s" % (run, extra), file=sys.stderr)
 
 

@@ -171,7 +171,9 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
             r += std::string("\n### ") + name + "\n\n![" + name + ": load curve](" + name + "/plots/curve.png)\n![" + name +
                  ": cracks](" + name + "/plots/cracks.png)\n![" + name + ": cross-sections with the cracks by load stage](" +
                  name + "/plots/sections.png)\n" +
-                 (std::string(name) == "ball_plane" ? "![ball_plane: velocity just after failure, with the cone core](ball_plane/plots/velocity.png)\n" : "");
+                 (std::string(name) == "ball_plane" ? "![ball_plane: velocity just after failure, with the cone core](ball_plane/plots/velocity.png)\n"
+                                                     "![ball_plane: whole joints per ball under the plate](ball_plane/plots/intact_bonds.png)\n"
+                                                   : "");
     }
     r += "\nRun directories: `ucs/`, `brazilian/`, `ball_plane/` (summary.json, "
          "history.csv, cracks.csv, vtk/); the cases that ran: `cases/`.\n";

@@ -274,9 +274,11 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     const std::string plot_err = (dir_ / "plot.txt").string();
     ASSERT_EQ(std::system((plot + out.string() + " 2>" + plot_err).c_str()), 0) << slurp(plot_err);
     // The cross-sections: the three peak-fraction stages and the state after failure (the paper's force
-    // levels are above this small sphere's peak), three panels of 4.2 in a row: 1386 × 968 pixels.
+    // levels are above this small sphere's peak), three panels of 4.2 in a row: 1386 × 968 pixels; the whole
+    // joints under the plate after failure and at the end, two panels of 5.2 × 4.5 in: 1144 × 495.
     for (const auto& [png, width, height] : {std::tuple{"curve.png", 770u, 495u}, std::tuple{"cracks.png", 770u, 495u},
-                                             std::tuple{"sections.png", 1386u, 968u}, std::tuple{"velocity.png", 704u, 704u}}) {
+                                             std::tuple{"sections.png", 1386u, 968u}, std::tuple{"velocity.png", 704u, 704u},
+                                             std::tuple{"intact_bonds.png", 1144u, 495u}}) {
         const std::string bytes = slurp(out / "plots" / png);
         ASSERT_GT(bytes.size(), 24u) << png;
         EXPECT_EQ(bytes.substr(1, 3), "PNG");
