@@ -5,13 +5,15 @@
 #     bond count) in the same run when `yade` is installed;
 #   - linear contacts on a dense random packing of 30,000 balls in a box at 1 and 2 threads;
 #   - flat joints on the 50 mm ball-plane sphere when a specimen file is given (--specimen);
+#   - the peer packing on 1 thread with the intact-joint kernel's AVX2 and SSE2 instances (peer-v3,
+#     peer-base), where this CPU runs them;
 #   - the scaling series: a bonded dense packing of 8,000 balls tiled 1³ … 5³ times (8,000 to 1,000,000
 #     balls) on 2 threads, with the peak RSS of each run (the memory slope) and a plot;
 #   - the micro-benchmarks (Google Benchmark): the STREAM triad (memory bandwidth) and the bonded step with
 #     the intact-joint kernel against the reference path.
 # Every crushlab and Yade measurement is repeated (--repeat, default 2) and the best run is compared: the
 # machine is a virtual one whose speed moves between runs. Writes bench/results/<date>.json, .md and
-# <date>-scaling.png.
+# <date>-scaling.png (<date>-2 and so on for later runs of the same day).
 #   bench/run.sh [--steps S] [--yade-steps S] [--repeat R] [--specimen FILE.clb] [--tiles "1 2 3 4 5"]
 #                [--tile-balls N] [--no-yade]
 set -euo pipefail
@@ -44,6 +46,12 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 gunzip -c bench/peers/cylinder_30087.xyzr.gz > "$work/cylinder_30087.xyzr"
 stamp=$(date -u +%Y-%m-%d)
+# A second run on the same day keeps the first: <date>-2, -3, ...
+if [ -e "$out/$stamp.json" ]; then
+  k=2
+  while [ -e "$out/$stamp-$k.json" ]; do k=$((k + 1)); done
+  stamp="$stamp-$k"
+fi
 json="$out/$stamp.json"
 runs=()
 # bench <set> <crushlab bench arguments...>: one run, its JSON tagged with the set and the peak RSS.
@@ -57,6 +65,12 @@ for r in $(seq "$repeat"); do
   for t in 1 2; do bench peer --model flat_joint --packing "$work/cylinder_30087.xyzr" --steps "$steps" --threads "$t"; done
   for t in 1 2; do bench linear --model linear --balls 30000 --steps "$steps" --threads "$t"; done
   [ -n "$specimen" ] && bench specimen --model flat_joint --specimen "$specimen" --steps "$steps" --threads 2
+  # The intact-joint kernel's narrower instances (AVX2, SSE2) on the same packing, where the CPU runs them.
+  for isa in v3 base; do
+    if "$exe" bench --model flat_joint --balls 200 --steps 1 --kernel-isa "$isa" > /dev/null 2>&1; then
+      bench "peer-$isa" --model flat_joint --packing "$work/cylinder_30087.xyzr" --steps "$steps" --threads 1 --kernel-isa "$isa"
+    fi
+  done
 done
 for k in $tiles; do
   # About 4e7 ball-steps a run: 1,000 steps at 8,000 balls, 50 at a million.
