@@ -44,7 +44,7 @@ CRUSHLAB_LANE Pack sqrt(const Pack& v) {
 CRUSHLAB_LANE Pack norm(const Pack3& a) { return sqrt(norm2(a)); }
 // Lane-wise choice: mask lanes are all-ones (true) or zero (false), as comparisons of Packs give them.
 typedef long long Mask __attribute__((vector_size(sizeof(double) * L)));
-typedef Mask Index;  // lane numbers for __builtin_shuffle
+typedef Mask Index;  // lane numbers for permute()
 CRUSHLAB_LANE Pack3 select(const Mask& m, const Pack3& a, const Pack3& b) {
     return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
 }
@@ -59,6 +59,18 @@ CRUSHLAB_LANE Vec2 lane(const Pack2& p, int l) { return {p.x[l], p.y[l]}; }
 // into S component packs and back. No value passes through a lane-by-lane staging store, and no value
 // changes: the path moves bits, it computes nothing.
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec2) == 2 * sizeof(double), "packed vectors");
+
+// Lane l of the result is lane m[l] of a (m[l] < L) or of b (m[l] − L): GCC's two-vector permutation;
+// other compilers (clang builds the fuzzers) take it lane by lane.
+CRUSHLAB_LANE Pack permute(const Pack& a, const Pack& b, const Index& m) {
+#if defined(__GNUC__) && !defined(__clang__)
+    return __builtin_shuffle(a, b, m);
+#else
+    Pack r;
+    for (int l = 0; l < L; ++l) r[l] = m[l] < L ? a[m[l]] : b[m[l] - L];
+    return r;
+#endif
+}
 
 CRUSHLAB_LANE Pack load(const void* at) {
     Pack p;
@@ -76,7 +88,7 @@ CRUSHLAB_LANE Pack take_lanes(const Pack& out, const Pack& in) {
         const int f = S * l + C;
         m[l] = f / L == Q ? L + f % L : l;
     }
-    return __builtin_shuffle(out, in, m);
+    return permute(out, in, m);
 }
 template <int S, int C, int Q>
 CRUSHLAB_LANE Pack component(const Pack* flat, const Pack& out) {
@@ -98,7 +110,7 @@ CRUSHLAB_LANE Pack put_lanes(const Pack* comp, const Pack& out) {
         const int f = Q * L + j;
         m[j] = f % S == C ? L + f / S : j;
     }
-    const Pack next = __builtin_shuffle(out, comp[C], m);
+    const Pack next = permute(out, comp[C], m);
     if constexpr (C + 1 < S) return put_lanes<S, Q, C + 1>(comp, next);
     else return next;
 }
