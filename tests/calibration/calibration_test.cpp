@@ -400,7 +400,8 @@ TEST_F(CalibrateCli, AKilledCalibrationResumesToTheSameRunsTable) {
         while (std::getline(in, line)) ++n;
         return n;
     };
-    for (int i = 0; i < 1200 && rows() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Up to 3 minutes: a loaded machine or a sanitizer build takes long over the first runs.
+    for (int i = 0; i < 3600 && rows() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     ASSERT_GE(rows(), 3);
     ::kill(pid, SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // its runs checkpoint and stop
