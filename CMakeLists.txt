@@ -58,12 +58,14 @@ endif()
 
 add_library(crushlab_lib
   src/core/parallel.cpp
+  src/core/kernel_isa.cpp
   src/model/ball_store.cpp
   src/model/wall.cpp
   src/model/contact_table.cpp
   src/contact/flat_joint_geometry.cpp
   src/contact/flat_joint.cpp
   src/contact/flat_joint_intact.cpp
+  src/contact/linear_kernel.cpp
   src/search/neighbour_search.cpp
   src/engine/simulation.cpp
   src/engine/state.cpp

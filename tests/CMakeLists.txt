@@ -11,6 +11,7 @@ add_executable(crushlab_tests
   search/neighbour_search_test.cpp
   engine/determinism_test.cpp
   engine/intact_kernel_test.cpp
+  engine/linear_kernel_test.cpp
   genesis/genesis_test.cpp
   engine/prescribed_motion_test.cpp
   verification/collision_test.cpp

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "contact/flat_joint_isa.hpp"
+#include "core/kernel_isa.hpp"
 #include "core/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
@@ -79,9 +79,30 @@ std::vector<BallSpec> bench_balls(const BenchOptions& o, Vec3& box_lo, Vec3& box
     return tiled;
 }
 
+// Writes the balls as "x y z r" lines [m] with every digit a double holds (read back bit for bit).
+void write_xyzr(const std::string& path, const std::vector<BallSpec>& balls) {
+    std::ofstream out(path);
+    if (!out) throw InputError(path, 0, "--write-packing", "cannot be written");
+    out << "# x y z r [m], " << balls.size() << " balls (crushlab bench)\n";
+    char line[160];
+    for (const BallSpec& b : balls) {
+        std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", b.position_m.x, b.position_m.y, b.position_m.z,
+                      b.radius_m);
+        out << line;
+    }
+    if (!out) throw InputError(path, 0, "--write-packing", "could not be written in full");
+}
+
+// bench_balls, and the packing written out when asked.
+std::vector<BallSpec> bench_balls_written(const BenchOptions& o, Vec3& box_lo, Vec3& box_hi) {
+    std::vector<BallSpec> balls = bench_balls(o, box_lo, box_hi);
+    if (!o.write_packing.empty()) write_xyzr(o.write_packing, balls);
+    return balls;
+}
+
 Simulation linear_bench(const BenchOptions& o) {
     Vec3 lo, hi;
-    std::vector<BallSpec> packing = bench_balls(o, lo, hi);
+    std::vector<BallSpec> packing = bench_balls_written(o, lo, hi);
     SimulationSettings settings;
     settings.linear = {5e9, 2.5, 0.5};  // k_n ≈ 5e6 N/m for a mean pair, as the LAMMPS reference deck
     settings.damping = 0.0;
@@ -109,7 +130,7 @@ Simulation bonded_bench(const BenchOptions& o) {
         joints = std::move(s.joints);
     } else {
         Vec3 lo, hi;
-        balls = bench_balls(o, lo, hi);
+        balls = bench_balls_written(o, lo, hi);
         material.effective_modulus_pa = 8.0e9;  // the paper's Table 3 gypsum
         material.stiffness_ratio = 3.0;
         material.friction = 0.577;
@@ -139,11 +160,11 @@ Simulation bonded_bench(const BenchOptions& o) {
 nlohmann::json run_bench(const BenchOptions& o) {
     using Clock = std::chrono::steady_clock;
     set_thread_count(o.threads);
-    const KernelIsa widest = flat_joint_intact_isa();
+    const KernelIsa widest = simd_kernel_isa();
     if (!o.kernel_isa.empty()) {
         const KernelIsa isa = o.kernel_isa == "v4" ? KernelIsa::X86_64_V4
                               : o.kernel_isa == "v3" ? KernelIsa::X86_64_V3 : KernelIsa::Base;
-        if (!set_flat_joint_intact_isa(isa))
+        if (!set_simd_kernel_isa(isa))
             throw InputError(o.kernel_isa, 0, "--kernel-isa", "this CPU or build has no such kernel instance (base always runs)");
     }
     const auto setup_start = Clock::now();
@@ -166,8 +187,8 @@ nlohmann::json run_bench(const BenchOptions& o) {
     const double n = static_cast<double>(sim.balls().size());
     nlohmann::json j;
     j["model"] = o.model;
-    j["kernel_isa"] = isa_name(flat_joint_intact_isa());
-    set_flat_joint_intact_isa(widest);
+    j["kernel_isa"] = isa_name(simd_kernel_isa());
+    set_simd_kernel_isa(widest);
     j["balls"] = sim.balls().size();
     j["steps"] = o.steps;
     j["threads"] = thread_count();

@@ -18,6 +18,7 @@ struct BenchOptions {
     double installation_gap_m = 0.2e-3;  ///< flat_joint without a specimen: g_i
     int tile = 1;                  ///< the packing (not a specimen) repeated tile × tile × tile times, side by side
     std::string kernel_isa;        ///< the intact-joint kernel's instruction set ("base", "v3", "v4"); empty: the widest
+    std::string write_packing;     ///< not empty: the balls as built (before any enlargement) go to this "x y z r" file
 };
 
 /// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements.

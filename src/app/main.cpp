@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
     bench->add_option("--seed", bench_options.seed, "Packing seed");
     bench->add_option("--tile", bench_options.tile, "Repeat the packing (--balls) tile × tile × tile times side by side")
         ->check(CLI::Range(1, 20));
+    bench->add_option("--write-packing", bench_options.write_packing,
+                      "Also write the balls benchmarked as 'x y z r' lines [m] to this file (to step them again with "
+                      "--packing, or in another code)");
     bench->add_option("--kernel-isa", bench_options.kernel_isa,
                       "Instruction set of the intact-joint kernel (default: the widest this CPU has)")
         ->check(CLI::IsMember({"base", "v3", "v4"}));

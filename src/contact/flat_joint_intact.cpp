@@ -7,7 +7,7 @@
 #define CRUSHLAB_LANE inline __attribute__((always_inline))
 
 #include "contact/flat_joint.hpp"
-#include "contact/flat_joint_isa.hpp"
+#include "core/kernel_isa.hpp"
 
 // The lane helpers below pass GCC vectors by value inside this file only; their ABI does not matter.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -25,22 +25,25 @@ namespace crushlab {
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v4")
 namespace intact_v4 {
-#define CRUSHLAB_INTACT_LANES 8  // one AVX-512 register
+#define CRUSHLAB_LANES 8  // one AVX-512 register
+#include "core/simd_lanes.inl"
 #include "contact/flat_joint_intact_kernel.inl"
 }  // namespace intact_v4
 #pragma GCC pop_options
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v3")
 namespace intact_v3 {
-#undef CRUSHLAB_INTACT_LANES
-#define CRUSHLAB_INTACT_LANES 4  // one AVX2 register
+#undef CRUSHLAB_LANES
+#define CRUSHLAB_LANES 4  // one AVX2 register
+#include "core/simd_lanes.inl"
 #include "contact/flat_joint_intact_kernel.inl"
 }  // namespace intact_v3
 #pragma GCC pop_options
 #endif
 namespace intact_base {
-#undef CRUSHLAB_INTACT_LANES
-#define CRUSHLAB_INTACT_LANES 2  // one SSE2 register
+#undef CRUSHLAB_LANES
+#define CRUSHLAB_LANES 2  // one SSE2 register
+#include "core/simd_lanes.inl"
 #include "contact/flat_joint_intact_kernel.inl"
 }  // namespace intact_base
 
@@ -59,45 +62,11 @@ IntactKernel kernel_for(KernelIsa isa) {
     }
 }
 
-KernelIsa widest_isa() {
-#ifdef CRUSHLAB_MULTI_ISA
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("x86-64-v4")) return KernelIsa::X86_64_V4;
-    if (__builtin_cpu_supports("x86-64-v3")) return KernelIsa::X86_64_V3;
-#endif
-    return KernelIsa::Base;
-}
-
-struct KernelChoice {
-    KernelIsa isa;
-    IntactKernel kernel;
-};
-KernelChoice& choice() {
-    static KernelChoice c{widest_isa(), kernel_for(widest_isa())};
-    return c;
-}
-
 }  // namespace
-
-KernelIsa flat_joint_intact_isa() { return choice().isa; }
-
-const char* isa_name(KernelIsa isa) {
-    switch (isa) {
-        case KernelIsa::X86_64_V4: return "v4";
-        case KernelIsa::X86_64_V3: return "v3";
-        default: return "base";
-    }
-}
-
-bool set_flat_joint_intact_isa(KernelIsa isa) {
-    if (static_cast<int>(isa) > static_cast<int>(widest_isa())) return false;
-    choice() = {isa, kernel_for(isa)};
-    return true;
-}
 
 std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
                                       double dt, double stiffness_ratio, std::uint8_t* delete_joint) {
-    return choice().kernel(t, joints, std::clamp(count, 1, kJointLanes), balls, dt, stiffness_ratio, delete_joint);
+    return kernel_for(simd_kernel_isa())(t, joints, std::clamp(count, 1, kJointLanes), balls, dt, stiffness_ratio, delete_joint);
 }
 
 }  // namespace crushlab

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "contact/linear_kernel.hpp"
 #include "core/parallel.hpp"
 #include "search/neighbour_search.hpp"
 
@@ -202,48 +203,57 @@ void Simulation::compute_contact_forces() {
     const LinearParams& p = settings_.linear;
     const std::size_t m = contacts_.size();
     const BallStore& b = balls_;
+    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data()};
+    // Whole groups through the linear-contact kernel (its bits are the reference's); the last few, and
+    // every contact when the settings ask for the reference, one by one.
+    const std::size_t groups = settings_.reference_contact_kernel ? 0 : m / kContactLanes;
+    const std::size_t rest = groups * kContactLanes;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
-    for (std::size_t k = 0; k < m; ++k) {
-        // A pair out of contact holds nothing: its slots are cleared once, when it leaves, and a pair that
-        // stays apart costs no stores.
-        auto release = [&] {
-            if (!contacts_.touching[k]) return;
-            contacts_.shear_force[k] = {};
-            contacts_.force[k] = {};
-            contacts_.moment1[k] = {};
-            contacts_.moment2[k] = {};
-            contacts_.energy[k] = 0.0;
-            contacts_.touching[k] = 0;
-        };
-        const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
-        const Vec3 d = b.position[j] - b.position[i];
-        const double dist = norm(d);
-        const double ri = b.radius[i], rj = b.radius[j];
-        const double overlap = ri + rj - dist;
-        if (overlap <= 0.0 || dist == 0.0) {
-            release();
-            continue;
-        }
-        const Vec3 n = d / dist;
-        const Vec3 xc = b.position[i] + n * (ri - 0.5 * overlap);
-        const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
-                          (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
-        const Vec3 step_disp = vrel * dt;
-        ContactKinematics kin{n, overlap, step_disp - n * dot(step_disp, n),
-                              (b.spin[i] + b.spin[j]) * (0.5 * dt)};
-        const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
-        const Vec3 old_n = contacts_.touching[k] ? contacts_.normal[k] : n;
-        const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, p.friction, old_n, contacts_.shear_force[k]);
-        contacts_.force[k] = f.force_on_2_n;
-        contacts_.moment2[k] = cross(xc - b.position[j], f.force_on_2_n);
-        contacts_.moment1[k] = cross(xc - b.position[i], -f.force_on_2_n);
-        const double fn = kn * overlap;
-        contacts_.energy[k] = 0.5 * fn * fn / kn +
-                              0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
-        contacts_.normal[k] = n;
-        contacts_.touching[k] = 1;
+    for (std::size_t g = 0; g < groups; ++g) {
+        linear_contact_steps(contacts_, g * kContactLanes, view, p, dt);
     }
+    for (std::size_t k = rest; k < m; ++k) contact_step(k, dt);
     times_.contacts += seconds_since(t0);
+}
+
+void Simulation::contact_step(std::size_t k, double dt) {
+    const LinearParams& p = settings_.linear;
+    const BallStore& b = balls_;
+    // A pair out of contact holds nothing: its slots are cleared once, when it leaves, and a pair that
+    // stays apart costs no stores.
+    auto release = [&] {
+        if (!contacts_.touching[k]) return;
+        contacts_.shear_force[k] = {};
+        contacts_.force[k] = {};
+        contacts_.moment1[k] = {};
+        contacts_.moment2[k] = {};
+        contacts_.normal_force[k] = 0.0;
+        contacts_.touching[k] = 0;
+    };
+    const std::uint32_t i = contacts_.ball1[k], j = contacts_.ball2[k];
+    const Vec3 d = b.position[j] - b.position[i];
+    const double dist = norm(d);
+    const double ri = b.radius[i], rj = b.radius[j];
+    const double overlap = ri + rj - dist;
+    if (overlap <= 0.0 || dist == 0.0) {
+        release();
+        return;
+    }
+    const Vec3 n = d / dist;
+    const Vec3 xc = b.position[i] + n * (ri - 0.5 * overlap);
+    const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
+                      (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
+    const Vec3 step_disp = vrel * dt;
+    ContactKinematics kin{n, overlap, step_disp - n * dot(step_disp, n), (b.spin[i] + b.spin[j]) * (0.5 * dt)};
+    const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
+    const Vec3 old_n = contacts_.touching[k] ? contacts_.normal[k] : n;
+    const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, p.friction, old_n, contacts_.shear_force[k]);
+    contacts_.force[k] = f.force_on_2_n;
+    contacts_.moment2[k] = cross(xc - b.position[j], f.force_on_2_n);
+    contacts_.moment1[k] = cross(xc - b.position[i], -f.force_on_2_n);
+    contacts_.normal_force[k] = kn * overlap;
+    contacts_.normal[k] = n;
+    contacts_.touching[k] = 1;
 }
 
 void Simulation::compute_wall_forces() {
@@ -389,7 +399,16 @@ double Simulation::kinetic_energy_j() const {
 }
 
 double Simulation::elastic_energy_j() const {
-    return deterministic_sum(contacts_.size(), [&](std::size_t k) { return contacts_.energy[k]; }) +
+    // ½F_n²/k_n + ½|F_s|²·κ/k_n of each touching contact, k_n from the radii as in the step.
+    const LinearParams& p = settings_.linear;
+    const auto contact_energy = [&](std::size_t k) {
+        if (!contacts_.touching[k]) return 0.0;
+        const double ri = balls_.radius[contacts_.ball1[k]], rj = balls_.radius[contacts_.ball2[k]];
+        const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
+        const double fn = contacts_.normal_force[k];
+        return 0.5 * fn * fn / kn + 0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
+    };
+    return deterministic_sum(contacts_.size(), contact_energy) +
            deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; }) +
            joint_energy_j();
 }
@@ -428,7 +447,7 @@ std::size_t Simulation::memory_bytes() const {
                         bytes(b.density) + bytes(b.fixed) + bytes(b.by_id()) + b.size() * 3 * sizeof(void*);
     const BallContacts& c = contacts_;
     total += bytes(c.ball1) + bytes(c.ball2) + bytes(c.shear_force) + bytes(c.normal) + bytes(c.force) +
-             bytes(c.moment1) + bytes(c.moment2) + bytes(c.energy) + bytes(c.touching);
+             bytes(c.moment1) + bytes(c.moment2) + bytes(c.normal_force) + bytes(c.touching);
     const WallContacts& w = wall_contacts_;
     total += bytes(w.ball) + bytes(w.wall) + bytes(w.shear_force) + bytes(w.normal) + bytes(w.reference_overlap) +
              bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);

@@ -24,6 +24,7 @@ struct SimulationSettings {
     int time_step_interval = 100;       ///< automatic step recomputed every this many steps (and on rebuild)
     double skin_m = 0.0;                ///< Verlet skin [m]; 0: 0.2 × the smallest radius
     bool reference_joint_kernel = false;  ///< true: every joint by flat_joint_step (tests of the fast path)
+    bool reference_contact_kernel = false;  ///< true: every ball–ball contact one by one (tests of the kernel)
 };
 
 /// Time spent in each stage of the step [s], accumulated.
@@ -122,6 +123,8 @@ public:
 private:
     void update_neighbours_if_needed();
     void compute_contact_forces();
+    /// The linear law of ball–ball contact k, one contact at a time (the reference of the kernel).
+    void contact_step(std::size_t k, double dt);
     void compute_wall_forces();
     void compute_joint_forces(double dt);
     /// Removes the pairs an active flat joint holds (they take the joint's law, not the linear one).

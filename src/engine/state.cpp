@@ -13,8 +13,8 @@ void ball_arrays(Balls& b, F&& f) {
 }
 template <class Contacts, class F>
 void contact_arrays(Contacts& c, F&& f) {
-    f(c.ball1); f(c.ball2); f(c.shear_force); f(c.normal); f(c.force); f(c.moment1); f(c.moment2); f(c.energy);
-    f(c.touching);
+    f(c.ball1); f(c.ball2); f(c.shear_force); f(c.normal); f(c.force); f(c.moment1); f(c.moment2);
+    f(c.normal_force); f(c.touching);
 }
 template <class Contacts, class F>
 void wall_contact_arrays(Contacts& c, F&& f) {

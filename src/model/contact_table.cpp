@@ -46,7 +46,7 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     force.assign(n, {});
     moment1.assign(n, {});
     moment2.assign(n, {});
-    energy.assign(n, 0.0);
+    normal_force.assign(n, 0.0);
 }
 
 void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::vector<std::uint64_t>& ids) {

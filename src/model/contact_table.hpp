@@ -20,7 +20,7 @@ struct BallContacts {
     // Per-step results:
     std::vector<Vec3> force;                  ///< force on ball2 [N] (ball1 gets −force)
     std::vector<Vec3> moment1, moment2;       ///< moments on ball1, ball2 about their centres [N·m]
-    std::vector<double> energy;               ///< elastic energy stored in the contact [J]
+    std::vector<double> normal_force;         ///< k_n·overlap [N] (the stored energy follows from it)
     std::vector<std::uint8_t> touching;       ///< 1 when in contact this step
 
     std::size_t size() const { return ball1.size(); }

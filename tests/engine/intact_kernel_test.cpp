@@ -2,7 +2,7 @@
 // bits, step for step, on bonded random packings that are squeezed until their joints break.
 #include <gtest/gtest.h>
 
-#include "contact/flat_joint_isa.hpp"
+#include "core/kernel_isa.hpp"
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
@@ -113,18 +113,18 @@ TEST(IntactKernel, GivesTheReferenceBitsForOtherLayoutsAndTwoThreads) {
 TEST(IntactKernel, EveryInstructionSetGivesTheReferenceBits) {
     set_thread_count(1);
     const SqueezeResult ref = squeeze(true, 1, 3, 1500);
-    const KernelIsa widest = flat_joint_intact_isa();
+    const KernelIsa widest = simd_kernel_isa();
     int instances = 0;
     for (KernelIsa isa : {KernelIsa::Base, KernelIsa::X86_64_V3, KernelIsa::X86_64_V4}) {
-        if (!set_flat_joint_intact_isa(isa)) continue;
+        if (!set_simd_kernel_isa(isa)) continue;
         SCOPED_TRACE("instruction set level " + std::to_string(static_cast<int>(isa)));
         ++instances;
-        EXPECT_EQ(flat_joint_intact_isa(), isa);
+        EXPECT_EQ(simd_kernel_isa(), isa);
         const SqueezeResult fast = squeeze(false, 1, 3, 1500);
         EXPECT_GT(fast.intact_steps, 1500u * 1000u);
         expect_same(fast, ref);
     }
-    EXPECT_TRUE(set_flat_joint_intact_isa(widest));
+    EXPECT_TRUE(set_simd_kernel_isa(widest));
     EXPECT_GE(instances, 1);
 }
 

@@ -1,0 +1,151 @@
+// SIMD lanes for the kernels compiled once per instruction set (flat_joint_intact.cpp, linear_kernel.cpp):
+// GCC vectors of one register, lane-wise arithmetic, selections, and whole-vector loads and stores of
+// records laid end to end. Included inside each instance's namespace, under its `#pragma GCC target`, with
+// CRUSHLAB_LANES and CRUSHLAB_LANE defined; it includes nothing itself.
+
+// Lanes per vector: the instance's register width in doubles (CRUSHLAB_LANES, set before the include), so
+// that the comparisons and permutations are single instructions of the ISA.
+constexpr int L = CRUSHLAB_LANES;
+
+// One double for every lane: a GCC vector of one register of the instance's ISA. Arithmetic is lane by
+// lane, IEEE, with no contraction: each lane rounds exactly as the scalar reference does.
+typedef double Pack __attribute__((vector_size(sizeof(double) * L)));
+struct Pack3 {
+    Pack x, y, z;
+};
+struct Pack2 {
+    Pack x, y;
+};
+
+CRUSHLAB_LANE Pack3 operator+(const Pack3& a, const Pack3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+CRUSHLAB_LANE Pack3 operator-(const Pack3& a, const Pack3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+CRUSHLAB_LANE Pack3 operator*(const Pack3& a, const Pack& s) { return {a.x * s, a.y * s, a.z * s}; }
+CRUSHLAB_LANE Pack3 operator*(const Pack3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+CRUSHLAB_LANE Pack3 operator/(const Pack3& a, const Pack& s) { return {a.x / s, a.y / s, a.z / s}; }
+CRUSHLAB_LANE Pack dot(const Pack3& a, const Pack3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+CRUSHLAB_LANE Pack3 cross(const Pack3& a, const Pack3& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+CRUSHLAB_LANE Pack norm2(const Pack3& a) { return dot(a, a); }
+CRUSHLAB_LANE Pack sqrt(const Pack& v) {
+    Pack r;
+    for (int l = 0; l < L; ++l) r[l] = __builtin_sqrt(v[l]);
+    return r;
+}
+CRUSHLAB_LANE Pack norm(const Pack3& a) { return sqrt(norm2(a)); }
+// Lane-wise choice: mask lanes are all-ones (true) or zero (false), as comparisons of Packs give them.
+typedef long long Mask __attribute__((vector_size(sizeof(double) * L)));
+typedef Mask Index;  // lane numbers for permute()
+CRUSHLAB_LANE Pack3 select(const Mask& m, const Pack3& a, const Pack3& b) {
+    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
+}
+
+CRUSHLAB_LANE void put(Pack3& p, int l, const Vec3& v) { p.x[l] = v.x; p.y[l] = v.y; p.z[l] = v.z; }
+CRUSHLAB_LANE void put(Pack2& p, int l, const Vec2& v) { p.x[l] = v.x; p.y[l] = v.y; }
+CRUSHLAB_LANE Vec3 lane(const Pack3& p, int l) { return {p.x[l], p.y[l], p.z[l]}; }
+CRUSHLAB_LANE Vec2 lane(const Pack2& p, int l) { return {p.x[l], p.y[l]}; }
+
+// Contiguous lanes. When the lanes hold L consecutive records (joints, contacts), each per-record array is read and written as
+// whole vectors: a field of S doubles per record (a Vec3: S = 3) spans S packs, which permutations spread
+// into S component packs and back. No value passes through a lane-by-lane staging store, and no value
+// changes: the path moves bits, it computes nothing.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec2) == 2 * sizeof(double), "packed vectors");
+
+// Lane l of the result is lane m[l] of a (m[l] < L) or of b (m[l] − L): GCC's two-vector permutation;
+// other compilers (clang builds the fuzzers) take it lane by lane.
+CRUSHLAB_LANE Pack permute(const Pack& a, const Pack& b, const Index& m) {
+#if defined(__GNUC__) && !defined(__clang__)
+    return __builtin_shuffle(a, b, m);
+#else
+    Pack r;
+    for (int l = 0; l < L; ++l) r[l] = m[l] < L ? a[m[l]] : b[m[l] - L];
+    return r;
+#endif
+}
+
+CRUSHLAB_LANE Pack load(const void* at) {
+    Pack p;
+    __builtin_memcpy(&p, at, sizeof p);
+    return p;
+}
+CRUSHLAB_LANE void store(void* at, const Pack& p) { __builtin_memcpy(at, &p, sizeof p); }
+
+// Lane l of the result takes value S·l + C of the packs laid end to end, for the lanes pack Q holds, and
+// keeps `out` elsewhere (the index vector is a constant once the loop is unrolled).
+template <int S, int C, int Q>
+CRUSHLAB_LANE Pack take_lanes(const Pack& out, const Pack& in) {
+    Index m;
+    for (int l = 0; l < L; ++l) {
+        const int f = S * l + C;
+        m[l] = f / L == Q ? L + f % L : l;
+    }
+    return permute(out, in, m);
+}
+template <int S, int C, int Q>
+CRUSHLAB_LANE Pack component(const Pack* flat, const Pack& out) {
+    const Pack next = take_lanes<S, C, Q>(out, flat[Q]);
+    if constexpr (Q < (S * (L - 1) + C) / L) return component<S, C, Q + 1>(flat, next);
+    else return next;
+}
+/// comp[C][l] = value S·l + C of the S packs `flat` (a stride-S deinterleave).
+template <int S, int C = 0>
+CRUSHLAB_LANE void deinterleave(const Pack* flat, Pack* comp) {
+    comp[C] = component<S, C, C / L>(flat, Pack{});
+    if constexpr (C + 1 < S) deinterleave<S, C + 1>(flat, comp);
+}
+// Value j of flat pack Q is component (Q·L + j) mod S of lane (Q·L + j) / S: the inverse.
+template <int S, int Q, int C>
+CRUSHLAB_LANE Pack put_lanes(const Pack* comp, const Pack& out) {
+    Index m;
+    for (int j = 0; j < L; ++j) {
+        const int f = Q * L + j;
+        m[j] = f % S == C ? L + f / S : j;
+    }
+    const Pack next = permute(out, comp[C], m);
+    if constexpr (C + 1 < S) return put_lanes<S, Q, C + 1>(comp, next);
+    else return next;
+}
+template <int S, int Q = 0>
+CRUSHLAB_LANE void interleave(const Pack* comp, Pack* flat) {
+    flat[Q] = put_lanes<S, Q, 0>(comp, Pack{});
+    if constexpr (Q + 1 < S) interleave<S, Q + 1>(comp, flat);
+}
+/// The S-double fields of records k0 … k0 + L − 1 (joints, contacts), from `at` (record k0's first double), as
+/// S components.
+template <int S>
+CRUSHLAB_LANE void load_fields(const void* at, Pack* comp) {
+    Pack flat[S];
+    for (int q = 0; q < S; ++q) flat[q] = load(static_cast<const char*>(at) + q * sizeof(Pack));
+    deinterleave<S>(flat, comp);
+}
+template <int S>
+CRUSHLAB_LANE void store_fields(void* at, const Pack* comp) {
+    Pack flat[S];
+    interleave<S>(comp, flat);
+    for (int q = 0; q < S; ++q) store(static_cast<char*>(at) + q * sizeof(Pack), flat[q]);
+}
+CRUSHLAB_LANE Pack3 load_vec3(const Vec3* at) {
+    Pack c[3];
+    load_fields<3>(at, c);
+    return {c[0], c[1], c[2]};
+}
+CRUSHLAB_LANE Pack2 load_vec2(const Vec2* at) {
+    Pack c[2];
+    load_fields<2>(at, c);
+    return {c[0], c[1]};
+}
+CRUSHLAB_LANE void store_vec3(Vec3* at, const Pack3& v) {
+    const Pack c[3] = {v.x, v.y, v.z};
+    store_fields<3>(at, c);
+}
+CRUSHLAB_LANE void store_vec2(Vec2* at, const Pack2& v) {
+    const Pack c[2] = {v.x, v.y};
+    store_fields<2>(at, c);
+}
+
+// True when any lane of the mask is set.
+CRUSHLAB_LANE bool any(const Mask& m) {
+    for (int l = 0; l < L; ++l)
+        if (m[l]) return true;
+    return false;
+}
