@@ -70,6 +70,7 @@ add_library(crushlab_lib
   src/engine/simulation.cpp
   src/engine/state.cpp
   src/engine/joints.cpp
+  src/engine/integrate_kernel.cpp
   src/genesis/random_packing.cpp
   src/genesis/genesis.cpp
   src/genesis/specimen_metrics.cpp

@@ -105,7 +105,7 @@ Simulation linear_bench(const BenchOptions& o) {
     std::vector<BallSpec> packing = bench_balls_written(o, lo, hi);
     SimulationSettings settings;
     settings.linear = {5e9, 2.5, 0.5};  // k_n ≈ 5e6 N/m for a mean pair, as the LAMMPS reference deck
-    settings.damping = 0.0;
+    settings.damping = 0.7;  // local damping as in every run (the reference deck damps its contacts viscously)
     settings.skin_m = 0.1e-3;
     Simulation sim(settings);
     for (BallSpec b : packing) {

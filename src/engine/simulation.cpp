@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "contact/linear_kernel.hpp"
+#include "engine/integrate_kernel.hpp"
 #include "core/parallel.hpp"
 #include "search/neighbour_search.hpp"
 
@@ -20,10 +21,11 @@ double seconds_since(Clock::time_point t0) {
 }
 
 /// Applies local non-viscous damping to one component and returns the damped force:
-/// F_d = −α·|F|·sign(v) (flat-joint.md §7).
+/// F_d = −α·|F|·sign(v) (flat-joint.md §7); F itself when α or v is zero. Written as selections, not
+/// branches: the sign of a velocity component is a coin toss the branch predictor loses half the time.
 inline double damped(double f, double v, double alpha) {
-    if (alpha == 0.0 || v == 0.0) return f;
-    return f - alpha * std::abs(f) * (v > 0.0 ? 1.0 : -1.0);
+    const double d = f - alpha * std::abs(f) * (v > 0.0 ? 1.0 : -1.0);
+    return (alpha == 0.0) | (v == 0.0) ? f : d;
 }
 
 }  // namespace
@@ -358,9 +360,9 @@ void Simulation::integrate(double dt) {
     const std::size_t n = b.size();
     const double alpha = settings_.damping;
     const Vec3 g = settings_.gravity_m_per_s2;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-        if (b.rotation_slot(i) >= 0) continue;
+    // One ball by ball (the reference of the kernel; it also takes fixed balls and skips rotated ones).
+    auto update = [&](std::size_t i) {
+        if (b.rotation_slot(i) >= 0) return;
         const Vec3 f = b.force[i] + b.applied_force[i] + g * b.mass[i];
         const Vec3 m = b.moment[i] + b.applied_moment[i];
         const std::uint8_t fixed = b.fixed[i];
@@ -371,7 +373,21 @@ void Simulation::integrate(double dt) {
                 b.spin[i][c] += damped(m[c], b.spin[i][c], alpha) / b.inertia[i] * dt;
         }
         b.position[i] += b.velocity[i] * dt;
+    };
+    // Groups of free balls through the integration kernel (the reference's bits), the others one by one.
+    const std::size_t groups = settings_.reference_contact_kernel ? 0 : n / kBallLanes;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t q = 0; q < groups; ++q) {
+        const std::size_t first = q * kBallLanes;
+        bool free = true;
+        for (std::size_t i = first; i < first + kBallLanes; ++i) free &= b.fixed[i] == 0 && b.rotation_slot(i) < 0;
+        if (free) {
+            integrate_free_balls(b, first, dt, alpha, g);
+        } else {
+            for (std::size_t i = first; i < first + kBallLanes; ++i) update(i);
+        }
     }
+    for (std::size_t i = groups * kBallLanes; i < n; ++i) update(i);
     // Exact rigid rotations: the pose from the start pose, v = Ω × (x − p) and spin Ω at that pose, so
     // that the next step's contact kinematics see no relative motion between balls turning together.
     const double t_new = time_ + dt;

@@ -24,7 +24,8 @@ struct SimulationSettings {
     int time_step_interval = 100;       ///< automatic step recomputed every this many steps (and on rebuild)
     double skin_m = 0.0;                ///< Verlet skin [m]; 0: 0.2 × the smallest radius
     bool reference_joint_kernel = false;  ///< true: every joint by flat_joint_step (tests of the fast path)
-    bool reference_contact_kernel = false;  ///< true: every ball–ball contact one by one (tests of the kernel)
+    bool reference_contact_kernel = false;  ///< true: every ball–ball contact and every ball's update one by one
+                                            ///< (tests of the linear and integration kernels)
 };
 
 /// Time spent in each stage of the step [s], accumulated.

@@ -1,5 +1,6 @@
-// The linear-contact SIMD kernel against the reference path (Simulation's contact-by-contact step): the
-// same bits, step for step, on a compressed random packing whose contacts slide, open, close and spin fast.
+// The linear-contact and integration SIMD kernels against the reference paths (Simulation's contact-by-
+// contact step and ball-by-ball update): the same bits, step for step, on a compressed random packing whose
+// contacts slide, open, close and spin fast, with and without local damping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,13 +26,14 @@ struct ShakeResult {
 
 /// A dense packing of the paper's balls, enlarged by 1 % so that it is compressed, with random velocities
 /// and spins (a tenth of the balls spin fast enough to take the large-rotation branch), in a box whose top
-/// wall moves down. Friction 0.5, no damping.
-ShakeResult shake(bool reference, int steps) {
+/// wall moves down. Friction 0.5, local damping α.
+ShakeResult shake(bool reference, int steps, double alpha) {
     double side = 0.0;
     const std::vector<BallSpec> packing = dense_packing(600, 1.0e-3, 1.6e-3, 0.37, 3, side);
     SimulationSettings s;
     s.linear = {5e9, 2.5, 0.5};
     s.reference_contact_kernel = reference;
+    s.damping = alpha;
     Simulation sim(s);
     Rng rng(7);
     for (BallSpec b : packing) {
@@ -96,8 +98,8 @@ void expect_same(const ShakeResult& fast, const ShakeResult& ref) {
 
 TEST(LinearKernel, GivesTheReferenceBitsWhileContactsSlideOpenAndSpin) {
     set_thread_count(1);
-    const ShakeResult ref = shake(true, 400);
-    const ShakeResult fast = shake(false, 400);
+    const ShakeResult ref = shake(true, 400, 0.0);
+    const ShakeResult fast = shake(false, 400, 0.0);
     // The run must have taken every branch of the law: contacts leaving touch, sliding at the limit,
     // and turning by more than the small-angle series covers.
     EXPECT_GT(ref.releases, 50u);
@@ -107,9 +109,10 @@ TEST(LinearKernel, GivesTheReferenceBitsWhileContactsSlideOpenAndSpin) {
     expect_same(fast, ref);
 }
 
-TEST(LinearKernel, GivesTheReferenceBitsOnTwoThreadsAndEveryInstructionSet) {
+TEST(LinearKernel, GivesTheReferenceBitsDampedOnTwoThreadsAndEveryInstructionSet) {
     set_thread_count(1);
-    const ShakeResult ref = shake(true, 200);
+    const ShakeResult ref = shake(true, 200, 0.7);
+    EXPECT_GT(ref.releases, 10u);
     const KernelIsa widest = simd_kernel_isa();
     int instances = 0;
     for (KernelIsa isa : {KernelIsa::Base, KernelIsa::X86_64_V3, KernelIsa::X86_64_V4}) {
@@ -117,7 +120,7 @@ TEST(LinearKernel, GivesTheReferenceBitsOnTwoThreadsAndEveryInstructionSet) {
         SCOPED_TRACE("instruction set level " + std::to_string(static_cast<int>(isa)));
         ++instances;
         set_thread_count(2);
-        expect_same(shake(false, 200), ref);
+        expect_same(shake(false, 200, 0.7), ref);
         set_thread_count(1);
     }
     EXPECT_TRUE(set_simd_kernel_isa(widest));
