@@ -153,7 +153,11 @@ struct JointBallView {
     const Vec3* velocity;
     const Vec3* spin;
     const double* radius;
+    /// The same, packed: kBallRecord doubles a ball (position, radius, velocity, spin), so that a ball the
+    /// SIMD kernels gather is two cache lines rather than four arrays; the scalar paths read the arrays.
+    const double* packed = nullptr;
 };
+inline constexpr int kBallRecord = 10;
 
 /// Joints the intact-joint kernel steps at once (SIMD lanes), and the most elements per joint it takes.
 inline constexpr int kJointLanes = 8;

@@ -11,6 +11,9 @@
 
 // The lane helpers below pass GCC vectors by value inside this file only; their ABI does not matter.
 #pragma GCC diagnostic ignored "-Wpsabi"
+// GCC 12 takes a lane written into a vector (initialised or not) for a read of the whole vector.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 // One instance of the kernel per instruction set, picked once at run time by what the CPU has. Each is
 // compiled under its own target (not with target_clones, which lowers the vector comparisons for the base

@@ -33,13 +33,17 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     Pack r_i, r_j, radius, kn, sigma_c, cohesion, tan_phi, gap_old;
     Pack2 bend_old, slide_old;
     Pack2 shear_old[kIntactMaxElements];
+    const double* rows_i[L];
+    const double* rows_j[L];
     for (int l = 0; l < L; ++l) {
         const std::size_t k = joint[l < count ? l : 0];
-        const std::uint32_t i = t.ball1[k], j = t.ball2[k];
-        put(p_i, l, b.position[i]); put(p_j, l, b.position[j]);
-        put(v_i, l, b.velocity[i]); put(v_j, l, b.velocity[j]);
-        put(w_i, l, b.spin[i]); put(w_j, l, b.spin[j]);
-        r_i[l] = b.radius[i]; r_j[l] = b.radius[j];
+        rows_i[l] = b.packed + kBallRecord * static_cast<std::size_t>(t.ball1[k]);
+        rows_j[l] = b.packed + kBallRecord * static_cast<std::size_t>(t.ball2[k]);
+    }
+    ball_lanes(rows_i, p_i, r_i, v_i, w_i);
+    ball_lanes(rows_j, p_j, r_j, v_j, w_j);
+    for (int l = 0; l < L; ++l) {
+        const std::size_t k = joint[l < count ? l : 0];
         if (contiguous) continue;
         put(n_old, l, t.normal[k]); put(axis_old, l, t.axis1[k]);
         radius[l] = t.radius_m[k]; kn[l] = t.normal_stiffness[k];

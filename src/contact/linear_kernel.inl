@@ -27,13 +27,16 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
     Pack3 p_i, p_j, v_i, v_j, w_i, w_j;
     Pack r_i, r_j;
     Mask was{};
+    const double* rows_i[L];
+    const double* rows_j[L];
     for (int l = 0; l < L; ++l) {
         const std::size_t k = k0 + static_cast<std::size_t>(l);
-        const std::uint32_t i = c.ball1[k], j = c.ball2[k];
-        put(p_i, l, b.position[i]); put(p_j, l, b.position[j]);
-        r_i[l] = b.radius[i]; r_j[l] = b.radius[j];
+        rows_i[l] = b.packed + kBallRecord * static_cast<std::size_t>(c.ball1[k]);
+        rows_j[l] = b.packed + kBallRecord * static_cast<std::size_t>(c.ball2[k]);
         was[l] = c.touching[k] ? -1 : 0;
     }
+    ball_places(rows_i, p_i, r_i);
+    ball_places(rows_j, p_j, r_j);
     const Pack3 d = p_j - p_i;
     const Pack dist = norm(d);
     const Pack overlap = r_i + r_j - dist;
@@ -49,12 +52,8 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
         for (int l = 0; l < L; ++l) c.touching[k0 + static_cast<std::size_t>(l)] = 0;
         return;
     }
-    for (int l = 0; l < L; ++l) {
-        const std::size_t k = k0 + static_cast<std::size_t>(l);
-        const std::uint32_t i = c.ball1[k], j = c.ball2[k];
-        put(v_i, l, b.velocity[i]); put(v_j, l, b.velocity[j]);
-        put(w_i, l, b.spin[i]); put(w_j, l, b.spin[j]);
-    }
+    ball_motions(rows_i, v_i, w_i);
+    ball_motions(rows_j, v_j, w_j);
     // Kinematics (Simulation::compute_contact_forces).
     const Pack3 n = d / dist;
     const Pack3 xc = p_i + n * (r_i - 0.5 * overlap);

@@ -143,6 +143,50 @@ CRUSHLAB_LANE void store_vec2(Vec2* at, const Pack2& v) {
     store_fields<2>(at, c);
 }
 
+// Ball records of kBallRecord doubles (flat_joint.hpp's JointBallView::packed): position, radius, velocity,
+// spin. Lane l of the results takes ball at[l]'s: the records are read as whole vectors of four doubles and
+// transposed in registers (no lane passes through a staging store) where the lane count allows it.
+CRUSHLAB_LANE void quad_columns(const double* const* rows, int offset, Pack* col) {
+#if CRUSHLAB_LANES == 4
+    Pack q[4];
+    for (int l = 0; l < 4; ++l) q[l] = load(rows[l] + offset);
+    const Pack t0 = permute(q[0], q[1], Index{0, 4, 2, 6}), t1 = permute(q[0], q[1], Index{1, 5, 3, 7});
+    const Pack t2 = permute(q[2], q[3], Index{0, 4, 2, 6}), t3 = permute(q[2], q[3], Index{1, 5, 3, 7});
+    col[0] = permute(t0, t2, Index{0, 1, 4, 5});
+    col[1] = permute(t1, t3, Index{0, 1, 4, 5});
+    col[2] = permute(t0, t2, Index{2, 3, 6, 7});
+    col[3] = permute(t1, t3, Index{2, 3, 6, 7});
+#elif CRUSHLAB_LANES == 2
+    const Pack lo0 = load(rows[0] + offset), hi0 = load(rows[0] + offset + 2);
+    const Pack lo1 = load(rows[1] + offset), hi1 = load(rows[1] + offset + 2);
+    col[0] = permute(lo0, lo1, Index{0, 2});
+    col[1] = permute(lo0, lo1, Index{1, 3});
+    col[2] = permute(hi0, hi1, Index{0, 2});
+    col[3] = permute(hi0, hi1, Index{1, 3});
+#else
+    for (int c = 0; c < 4; ++c)
+        for (int l = 0; l < L; ++l) col[c][l] = rows[l][offset + c];
+#endif
+}
+// Position and radius, then velocity and spin, of the balls whose records `rows` point at.
+CRUSHLAB_LANE void ball_places(const double* const* rows, Pack3& position, Pack& radius) {
+    Pack c[4];
+    quad_columns(rows, 0, c);
+    position = {c[0], c[1], c[2]};
+    radius = c[3];
+}
+CRUSHLAB_LANE void ball_motions(const double* const* rows, Pack3& velocity, Pack3& spin) {
+    Pack c[4];
+    quad_columns(rows, 4, c);
+    velocity = {c[0], c[1], c[2]};
+    quad_columns(rows, 6, c);  // doubles 6–9: v_z, then the spin
+    spin = {c[1], c[2], c[3]};
+}
+CRUSHLAB_LANE void ball_lanes(const double* const* rows, Pack3& position, Pack& radius, Pack3& velocity, Pack3& spin) {
+    ball_places(rows, position, radius);
+    ball_motions(rows, velocity, spin);
+}
+
 // True when any lane of the mask is set.
 CRUSHLAB_LANE bool any(const Mask& m) {
     for (int l = 0; l < L; ++l)

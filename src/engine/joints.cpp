@@ -110,7 +110,7 @@ void Simulation::compute_joint_forces(double dt) {
     slip_parts.assign((m + kReductionBlock - 1) / kReductionBlock, 0.0);
     std::vector<std::uint64_t>& intact_parts = joint_intact_parts_;
     intact_parts.assign(slip_parts.size(), 0);
-    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data()};
+    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data(), ball_records_.data()};
     const int elements = joints_.elements_per_joint;
     const bool intact_kernel = !settings_.reference_joint_kernel && elements <= kIntactMaxElements;
 #pragma omp parallel num_threads(threads) if (m >= kParallelMin)

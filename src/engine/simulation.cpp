@@ -77,6 +77,7 @@ void Simulation::step() {
         set_wall_references(true);  // walls added stress-free start from the overlaps present now
         std::fill(stress_free_pending_.begin(), stress_free_pending_.end(), 0);
     }
+    pack_ball_records();
     compute_contact_forces();
     compute_joint_forces(dt);
     compute_wall_forces();
@@ -199,13 +200,27 @@ double Simulation::critical_time_step_s() const {
     return best;
 }
 
+void Simulation::pack_ball_records() {
+    const BallStore& b = balls_;
+    const std::size_t n = b.size();
+    ball_records_.resize(n * kBallRecord);
+    double* out = ball_records_.data();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+        double* r = out + i * kBallRecord;
+        r[0] = b.position[i].x; r[1] = b.position[i].y; r[2] = b.position[i].z; r[3] = b.radius[i];
+        r[4] = b.velocity[i].x; r[5] = b.velocity[i].y; r[6] = b.velocity[i].z;
+        r[7] = b.spin[i].x; r[8] = b.spin[i].y; r[9] = b.spin[i].z;
+    }
+}
+
 void Simulation::compute_contact_forces() {
     const auto t0 = Clock::now();
     const double dt = dt_ > 0.0 ? dt_ : settings_.fixed_time_step_s;
     const LinearParams& p = settings_.linear;
     const std::size_t m = contacts_.size();
     const BallStore& b = balls_;
-    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data()};
+    const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data(), ball_records_.data()};
     // Whole groups through the linear-contact kernel (its bits are the reference's); the last few, and
     // every contact when the settings ask for the reference, one by one.
     const std::size_t groups = settings_.reference_contact_kernel ? 0 : m / kContactLanes;
@@ -468,7 +483,7 @@ std::size_t Simulation::memory_bytes() const {
     total += bytes(w.ball) + bytes(w.wall) + bytes(w.shear_force) + bytes(w.normal) + bytes(w.reference_overlap) +
              bytes(w.force) + bytes(w.moment) + bytes(w.energy) + bytes(w.touching);
     total += bytes(adjacency_.offsets) + bytes(adjacency_.entries) + bytes(wall_adjacency_.offsets) +
-             bytes(wall_adjacency_.entries) + bytes(reference_positions_);
+             bytes(wall_adjacency_.entries) + bytes(reference_positions_) + bytes(ball_records_);
     total += joints_.memory_bytes() + bytes(joint_adjacency_.offsets) + bytes(joint_adjacency_.entries) +
              bytes(joint_delete_);
     return total;

@@ -123,6 +123,8 @@ public:
 
 private:
     void update_neighbours_if_needed();
+    /// Copies every ball's position, radius, velocity and spin into ball_records_ (the kernels' view).
+    void pack_ball_records();
     void compute_contact_forces();
     /// The linear law of ball–ball contact k, one contact at a time (the reference of the kernel).
     void contact_step(std::size_t k, double dt);
@@ -153,6 +155,7 @@ private:
     std::vector<std::uint64_t> joint_intact_parts_;
     std::uint64_t intact_joint_steps_ = 0;
     std::vector<double> joint_slip_parts_;        ///< per-block slip work of the last step
+    std::vector<double> ball_records_;        ///< kBallRecord doubles a ball, packed at the start of each step
     std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild
     std::vector<Vec3> wall_reference_points_;  ///< wall points at the last rebuild
     bool neighbours_valid_ = false;
