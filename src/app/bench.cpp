@@ -1,6 +1,8 @@
 #include "app/bench.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -107,12 +109,30 @@ Simulation linear_bench(const BenchOptions& o) {
     settings.linear = {5e9, 2.5, 0.5};  // k_n ≈ 5e6 N/m for a mean pair, as the LAMMPS reference deck
     settings.damping = 0.7;  // local damping as in every run (the reference deck damps its contacts viscously)
     settings.skin_m = 0.1e-3;
-    Simulation sim(settings);
-    for (BallSpec b : packing) {
-        b.radius_m *= 1.005;  // compress the packing slightly so that it carries load, as the reference
-        sim.balls().add(b);
+    for (BallSpec& b : packing) b.radius_m *= 1.005;  // compressed slightly so that it carries load, as the reference
+    if (o.frozen_shell_m > 0.0) {
+        // The reference deck's set-up: no walls; the balls whose centres lie within the shell of the packing's
+        // bounding cylinder (axis z through the centre of its x–y extent; lateral surface, top and bottom)
+        // take part in every contact but do not move, and hold the compressed interior in.
+        settings.skin_m = 0.2e-3;
+        const double cx = 0.5 * (lo.x + hi.x), cy = 0.5 * (lo.y + hi.y);
+        double r_cyl = 0.0, z_lo = 1e300, z_hi = -1e300;
+        for (const BallSpec& b : packing) {
+            r_cyl = std::max(r_cyl, std::hypot(b.position_m.x - cx, b.position_m.y - cy) + b.radius_m);
+            z_lo = std::min(z_lo, b.position_m.z - b.radius_m);
+            z_hi = std::max(z_hi, b.position_m.z + b.radius_m);
+        }
+        const double s = o.frozen_shell_m;
+        for (BallSpec& b : packing) {
+            const bool inner = std::hypot(b.position_m.x - cx, b.position_m.y - cy) < r_cyl - s &&
+                               b.position_m.z > z_lo + s && b.position_m.z < z_hi - s;
+            if (!inner) b.fixed = kFixVelocityX | kFixVelocityY | kFixVelocityZ | kFixSpinX | kFixSpinY | kFixSpinZ;
+        }
     }
-    for (const Wall& w : box_walls(lo, hi)) sim.add_wall(w);
+    Simulation sim(settings);
+    for (const BallSpec& b : packing) sim.balls().add(b);
+    if (o.frozen_shell_m <= 0.0)
+        for (const Wall& w : box_walls(lo, hi)) sim.add_wall(w);
     return sim;
 }
 
@@ -205,6 +225,12 @@ nlohmann::json run_bench(const BenchOptions& o) {
     j["joints_per_ball"] = static_cast<double>(active_joints) / n;
     j["joint_steps_per_second"] = static_cast<double>(active_joints) * static_cast<double>(o.steps) / wall_s;
     if (!o.specimen.empty()) j["specimen"] = o.specimen;
+    if (o.frozen_shell_m > 0.0) {
+        std::size_t frozen = 0;
+        for (std::uint8_t f : sim.balls().fixed) frozen += f != 0;
+        j["frozen_shell_m"] = o.frozen_shell_m;
+        j["frozen_balls"] = frozen;
+    }
     if (!o.packing.empty()) j["packing"] = o.packing;
     if (o.model == "flat_joint" && o.specimen.empty()) j["installation_gap_m"] = o.installation_gap_m;
     j["bytes_per_ball"] = static_cast<double>(sim.memory_bytes()) / n;

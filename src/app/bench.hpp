@@ -18,6 +18,7 @@ struct BenchOptions {
     double installation_gap_m = 0.2e-3;  ///< flat_joint without a specimen: g_i
     int tile = 1;                  ///< the packing (not a specimen) repeated tile × tile × tile times, side by side
     std::string kernel_isa;        ///< the intact-joint kernel's instruction set ("base", "v3", "v4"); empty: the widest
+    double frozen_shell_m = 0.0;   ///< linear with a packing: > 0 freezes the balls this close to its bounding cylinder
     std::string write_packing;     ///< not empty: the balls as built (before any enlargement) go to this "x y z r" file
 };
 

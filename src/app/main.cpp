@@ -76,6 +76,10 @@ int main(int argc, char** argv) {
     bench->add_option("--seed", bench_options.seed, "Packing seed");
     bench->add_option("--tile", bench_options.tile, "Repeat the packing (--balls) tile × tile × tile times side by side")
         ->check(CLI::Range(1, 20));
+    bench->add_option("--frozen-shell", bench_options.frozen_shell_m,
+                      "linear with --packing: freeze the balls within this distance [m] of the packing's bounding "
+                      "cylinder and leave out the walls (the LAMMPS reference deck's set-up; 2.4e-3 there)")
+        ->check(CLI::NonNegativeNumber);
     bench->add_option("--write-packing", bench_options.write_packing,
                       "Also write the balls benchmarked as 'x y z r' lines [m] to this file (to step them again with "
                       "--packing, or in another code)");
@@ -211,6 +215,8 @@ int main(int argc, char** argv) {
         } else if (*bench) {
             if (!bench_options.specimen.empty() && bench_options.model != "flat_joint")
                 throw InputError("", 0, "", "--specimen needs --model flat_joint (a specimen is bonded)");
+            if (bench_options.frozen_shell_m > 0.0 && (bench_options.model != "linear" || bench_options.packing.empty()))
+                throw InputError("", 0, "", "--frozen-shell needs --model linear and --packing (it freezes a packing's shell)");
             if (!bench_options.specimen.empty() && !bench_options.packing.empty())
                 throw InputError("", 0, "", "--specimen and --packing: give one of them");
             if (bench_options.specimen.empty() && bench_options.packing.empty())

@@ -43,7 +43,7 @@ namespace integrate_base {
 #include "engine/integrate_kernel.inl"
 }  // namespace integrate_base
 
-void integrate_free_balls(BallStore& b, std::size_t first, double dt, double alpha, const Vec3& gravity) {
+void integrate_balls(BallStore& b, std::size_t first, double dt, double alpha, const Vec3& gravity) {
     switch (simd_kernel_isa()) {
 #ifdef CRUSHLAB_MULTI_ISA
         case KernelIsa::X86_64_V4: return integrate_v4::integrate_steps(b, first, dt, alpha, gravity);

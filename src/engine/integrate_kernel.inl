@@ -29,8 +29,18 @@ CRUSHLAB_LANE void integrate_body(BallStore& b, std::size_t i0, double dt, doubl
     const Pack3 m = load_vec3(&b.moment[i0]) + load_vec3(&b.applied_moment[i0]);
     Pack3 v = load_vec3(&b.velocity[i0]);
     Pack3 w = load_vec3(&b.spin[i0]);
-    v = v + damped(f, v, alpha) / mass * dt;
-    w = w + damped(m, w, alpha) / inertia * dt;
+    // A component a ball is fixed in keeps its value (kFixVelocityX << c, kFixSpinX << c).
+    Mask fix_v[3], fix_w[3];
+    for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < L; ++l) {
+            const unsigned flags = b.fixed[i0 + static_cast<std::size_t>(l)];
+            fix_v[c][l] = flags & (kFixVelocityX << c) ? -1 : 0;
+            fix_w[c][l] = flags & (kFixSpinX << c) ? -1 : 0;
+        }
+    const Pack3 dv = damped(f, v, alpha) / mass * dt;
+    const Pack3 dw = damped(m, w, alpha) / inertia * dt;
+    v = {fix_v[0] ? v.x : v.x + dv.x, fix_v[1] ? v.y : v.y + dv.y, fix_v[2] ? v.z : v.z + dv.z};
+    w = {fix_w[0] ? w.x : w.x + dw.x, fix_w[1] ? w.y : w.y + dw.y, fix_w[2] ? w.z : w.z + dw.z};
     store_vec3(&b.velocity[i0], v);
     store_vec3(&b.spin[i0], w);
     store_vec3(&b.position[i0], load_vec3(&b.position[i0]) + v * dt);

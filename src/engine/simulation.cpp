@@ -327,7 +327,9 @@ void Simulation::gather_forces() {
     // entry says whether the ball is the pair's second ball (force and moment2 as stored) or its first
     // (−force, and moment1). Contacts store moment1; a joint does not, and its ball1 gets −M2 − d × F, d
     // from ball1's centre to ball2's (the pair's moments about the two centres differ by (x1 − x2) × F).
-    // Contacts out of touch are skipped: their slots hold zeros.
+    // Contacts out of touch are added as they are, without a test (whether a pair touches is a coin toss
+    // for the branch predictor): their slots hold zeros, and a sum that starts at +0 and only ever adds is
+    // never −0, so adding ±0 leaves its bits as they were.
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
@@ -335,7 +337,6 @@ void Simulation::gather_forces() {
         for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t entry = adjacency_.entries[e];
             const std::uint32_t k = entry >> 1;
-            if (!c.touching[k]) continue;
             if (entry & 1u) {
                 f += c.force[k];
                 m += c.moment2[k];
@@ -375,7 +376,7 @@ void Simulation::integrate(double dt) {
     const std::size_t n = b.size();
     const double alpha = settings_.damping;
     const Vec3 g = settings_.gravity_m_per_s2;
-    // One ball by ball (the reference of the kernel; it also takes fixed balls and skips rotated ones).
+    // Ball by ball (the reference of the kernel; rigidly rotated balls are placed below).
     auto update = [&](std::size_t i) {
         if (b.rotation_slot(i) >= 0) return;
         const Vec3 f = b.force[i] + b.applied_force[i] + g * b.mass[i];
@@ -389,15 +390,16 @@ void Simulation::integrate(double dt) {
         }
         b.position[i] += b.velocity[i] * dt;
     };
-    // Groups of free balls through the integration kernel (the reference's bits), the others one by one.
+    // Groups without rigidly rotated balls through the integration kernel (the reference's bits), the
+    // others one by one.
     const std::size_t groups = settings_.reference_contact_kernel ? 0 : n / kBallLanes;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t q = 0; q < groups; ++q) {
         const std::size_t first = q * kBallLanes;
         bool free = true;
-        for (std::size_t i = first; i < first + kBallLanes; ++i) free &= b.fixed[i] == 0 && b.rotation_slot(i) < 0;
+        for (std::size_t i = first; i < first + kBallLanes; ++i) free &= b.rotation_slot(i) < 0;
         if (free) {
-            integrate_free_balls(b, first, dt, alpha, g);
+            integrate_balls(b, first, dt, alpha, g);
         } else {
             for (std::size_t i = first; i < first + kBallLanes; ++i) update(i);
         }

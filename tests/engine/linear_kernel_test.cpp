@@ -25,7 +25,8 @@ struct ShakeResult {
 };
 
 /// A dense packing of the paper's balls, enlarged by 1 % so that it is compressed, with random velocities
-/// and spins (a tenth of the balls spin fast enough to take the large-rotation branch), in a box whose top
+/// and spins (a tenth of the balls spin fast enough to take the large-rotation branch; one in twenty is held
+/// in some directions), in a box whose top
 /// wall moves down. Friction 0.5, local damping α.
 ShakeResult shake(bool reference, int steps, double alpha) {
     double side = 0.0;
@@ -41,6 +42,7 @@ ShakeResult shake(bool reference, int steps, double alpha) {
         b.velocity_m_per_s = {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
         const double w = rng.uniform(0.0, 1.0) < 0.1 ? 3e4 : 300.0;
         b.spin_rad_per_s = {rng.uniform(-w, w), rng.uniform(-w, w), rng.uniform(-w, w)};
+        if (rng.uniform(0.0, 1.0) < 0.05) b.fixed = static_cast<std::uint8_t>(rng.below(64));  // some directions held
         sim.balls().add(b);
     }
     std::vector<Wall> walls = box_walls({}, {side, side, side});

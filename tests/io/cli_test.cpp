@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <chrono>
@@ -491,6 +493,48 @@ TEST_F(Cli, BenchPrintsJsonOnStdout) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("\"ball_steps_per_second\""), std::string::npos);
     EXPECT_NE(r.out.find("\"balls\": 300"), std::string::npos);
+}
+
+// The bench writes the balls it built, and steps them again from the file with the reference deck's frozen
+// shell: the frozen count is the one the shell rule gives on the written balls (counted here).
+TEST_F(Cli, BenchWritesItsPackingAndFreezesItsShell) {
+    const fs::path packing = dir_ / "box.xyzr";
+    const Result w = crushlab("bench --balls 300 --steps 2 --threads 1 --write-packing " + packing.string(), dir_);
+    ASSERT_EQ(w.status, 0) << w.err;
+    std::ifstream in(packing);
+    std::vector<std::array<double, 5>> balls;  // x y z r (enlarged by 0.5 %, as the bench does), r as written
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream f(line);
+        std::array<double, 5> b{};
+        ASSERT_TRUE(f >> b[0] >> b[1] >> b[2] >> b[4]) << line;
+        b[3] = b[4] * 1.005;
+        balls.push_back(b);
+    }
+    ASSERT_EQ(balls.size(), 300u);
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (const auto& b : balls) {
+        lo_x = std::min(lo_x, b[0] - b[4]), hi_x = std::max(hi_x, b[0] + b[4]);
+        lo_y = std::min(lo_y, b[1] - b[4]), hi_y = std::max(hi_y, b[1] + b[4]);
+    }
+    const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y), shell = 1.5e-3;
+    double r_cyl = 0, z_lo = 1e300, z_hi = -1e300;
+    for (const auto& b : balls) {
+        r_cyl = std::max(r_cyl, std::hypot(b[0] - cx, b[1] - cy) + b[3]);
+        z_lo = std::min(z_lo, b[2] - b[3]), z_hi = std::max(z_hi, b[2] + b[3]);
+    }
+    std::size_t frozen = 0;
+    for (const auto& b : balls)
+        frozen += !(std::hypot(b[0] - cx, b[1] - cy) < r_cyl - shell && b[2] > z_lo + shell && b[2] < z_hi - shell);
+    ASSERT_GT(frozen, 0u);
+    ASSERT_LT(frozen, 300u);
+    const Result r = crushlab("bench --packing " + packing.string() + " --frozen-shell 1.5e-3 --steps 2 --threads 1", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("\"frozen_balls\": " + std::to_string(frozen) + ","), std::string::npos) << r.out;
+    const Result bad = crushlab("bench --model flat_joint --frozen-shell 1e-3 --steps 1", dir_);
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("--frozen-shell"), std::string::npos) << bad.err;
 }
 
 }  // namespace
