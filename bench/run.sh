@@ -3,7 +3,10 @@
 #   - flat joints on the peer packing (bench/peers/cylinder_30087.xyzr.gz, 30,087 balls) bonded at
 #     g_i = 0.2 mm, at 1 and 2 threads, and Yade JCFpm on the very same packing at intR = 1.154 (the same
 #     bond count) in the same run when `yade` is installed;
-#   - linear contacts on a dense random packing of 30,000 balls in a box at 1 and 2 threads;
+#   - linear contacts on the peer packing compressed by 0.5 % with a frozen 2.4 mm shell (the LAMMPS reference
+#     deck's set-up, bench/peers/lammps_granular_bench.in), at 1 and 2 threads, and LAMMPS gran/hooke/history on
+#     the very same balls (1 core, 2 MPI ranks) in the same run when `lmp` is installed; and linear contacts on a
+#     dense random packing of 30,000 balls in a box (linear-box);
 #   - flat joints on the 50 mm ball-plane sphere when a specimen file is given (--specimen);
 #   - the peer packing on 1 thread with the intact-joint kernel's AVX2 and SSE2 instances (peer-v3,
 #     peer-base), where this CPU runs them;
@@ -15,7 +18,7 @@
 # machine is a virtual one whose speed moves between runs. Writes bench/results/<date>.json, .md and
 # <date>-scaling.png (<date>-2 and so on for later runs of the same day).
 #   bench/run.sh [--steps S] [--yade-steps S] [--repeat R] [--specimen FILE.clb] [--tiles "1 2 3 4 5"]
-#                [--tile-balls N] [--no-yade]
+#                [--tile-balls N] [--no-yade] [--no-lammps] [--lammps-steps S]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=1000
@@ -25,7 +28,9 @@ specimen=""
 tiles="1 2 3 4 5"
 tile_balls=8000
 use_yade=1
-usage='usage: bench/run.sh [--steps S] [--yade-steps S] [--repeat R] [--specimen FILE.clb] [--tiles "1 2 ..."] [--tile-balls N] [--no-yade]'
+use_lammps=1
+lammps_steps=5000
+usage='usage: bench/run.sh [--steps S] [--yade-steps S] [--repeat R] [--specimen FILE.clb] [--tiles "1 2 ..."] [--tile-balls N] [--no-yade] [--no-lammps] [--lammps-steps S]'
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -35,6 +40,8 @@ while [ $# -gt 0 ]; do
     --tiles) tiles=$2; shift 2 ;;
     --tile-balls) tile_balls=$2; shift 2 ;;
     --no-yade) use_yade=0; shift ;;
+    --no-lammps) use_lammps=0; shift ;;
+    --lammps-steps) lammps_steps=$2; shift 2 ;;
     *) echo "$usage" >&2; exit 2 ;;
   esac
 done
@@ -63,7 +70,8 @@ bench() {
 }
 for r in $(seq "$repeat"); do
   for t in 1 2; do bench peer --model flat_joint --packing "$work/cylinder_30087.xyzr" --steps "$steps" --threads "$t"; done
-  for t in 1 2; do bench linear --model linear --balls 30000 --steps "$steps" --threads "$t"; done
+  for t in 1 2; do bench linear --model linear --packing "$work/cylinder_30087.xyzr" --frozen-shell 2.4e-3 --steps "$steps" --threads "$t"; done
+  for t in 1 2; do bench linear-box --model linear --balls 30000 --steps "$steps" --threads "$t"; done
   [ -n "$specimen" ] && bench specimen --model flat_joint --specimen "$specimen" --steps "$steps" --threads 2
   # The intact-joint kernel's narrower instances (AVX2, SSE2) on the same packing, where the CPU runs them.
   for isa in v3 base; do
@@ -99,6 +107,36 @@ print(json.dumps({"set": "yade", "model": "yade_jcfpm", "balls": int(get("balls"
                   "ball_steps_per_second": float(get("ball-steps/s")), "line": line}))
 PY
 )")
+    done
+  done
+fi
+if [ "$use_lammps" = 1 ] && command -v lmp > /dev/null; then
+  # The reference deck on the same balls, enlarged by 0.5 % (bench/peers/xyzr_to_lammps_data.py prints the
+  # bounds the deck takes); its timed window is the "Loop time" after the TIMED line.
+  vars=$(python3 bench/peers/xyzr_to_lammps_data.py "$work/cylinder_30087.xyzr" "$work/cyl.data" 2650 1.005)
+  get() { printf '%s\n' "$vars" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
+  deck=(-log none -var data "$work/cyl.data" -var rcyl "$(get rcyl)" -var zlo "$(get zlo)" -var zhi "$(get zhi)"
+        -var pair classic -var nsteps "$lammps_steps" -in "$PWD/bench/peers/lammps_granular_bench.in")
+  asroot=(); [ "$(id -u)" = 0 ] && asroot=(--allow-run-as-root)
+  for r in $(seq "$repeat"); do
+    for t in 1 2; do
+      echo "bench: LAMMPS gran/hooke/history, $lammps_steps steps, $t rank(s)" >&2
+      if [ "$t" = 1 ]; then (cd "$work" && lmp "${deck[@]}" > lammps.txt 2>&1 || true)
+      else (cd "$work" && mpirun "${asroot[@]}" -np "$t" lmp "${deck[@]}" > lammps.txt 2>&1 || true); fi
+      line=$(python3 - "$t" "$work/lammps.txt" <<'PY'
+import json, re, sys
+text = open(sys.argv[2]).read()
+timed = text[text.index("TIMED"):]
+loop = re.search(r"Loop time of ([0-9.e+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", timed)
+res = re.search(r"RESULT .*contacts\(start/end\)=(\d+)/(\d+)", text)
+wall, steps, balls = float(loop.group(1)), int(loop.group(2)), int(loop.group(3))
+pairs = 0.5 * (int(res.group(1)) + int(res.group(2)))
+print(json.dumps({"set": "lammps", "model": "lammps_gran_hooke_history", "balls": balls, "threads": int(sys.argv[1]),
+                  "steps": steps, "wall_s": wall, "ball_steps_per_second": balls * steps / wall,
+                  "contact_steps_per_second": pairs * steps / wall, "contacts_per_ball": pairs / balls}))
+PY
+) || line=""
+      [ -n "$line" ] && runs+=("$line")
     done
   done
 fi

@@ -8,8 +8,8 @@ import json
 import statistics
 import sys
 
-# Peer record, not re-run (bench/peers: LAMMPS gran/hooke/history on the 30,087-ball cylinder, 3.05 pairs
-# per ball): contact-steps per second on 1 core and on 2 MPI ranks.
+# Peer record, used when LAMMPS did not run in this benchmark (bench/peers: LAMMPS gran/hooke/history on the
+# 30,087-ball cylinder, 3.05 pairs per ball): contact-steps per second on 1 core and on 2 MPI ranks.
 LAMMPS_CONTACT_STEPS = {1: 7.34e6 * 3.05, 2: 1.23e7 * 3.05}
 
 
@@ -40,7 +40,7 @@ def main():
     for s, model, balls, threads in keys:
         r = best(timed, set=s, model=model, balls=balls, threads=threads)
         median, count = spread(timed, set=s, model=model, balls=balls, threads=threads)
-        if model == "linear":
+        if model in ("linear", "lammps_gran_hooke_history"):
             pairs, per = f"{r['contact_steps_per_second']:.3g}", f"{r['contacts_per_ball']:.2f} contacts"
         elif model == "yade_jcfpm":
             pairs, per = f"{r['ball_steps_per_second'] * r['joints'] / r['balls']:.3g}", f"{r['joints'] / r['balls']:.2f} bonds"
@@ -63,11 +63,16 @@ def main():
             ratio = two["ball_steps_per_second"] / one["ball_steps_per_second"]
             md.append(f"| {model}: 2 threads ≥ 1.8 × 1 thread | {ratio:.2f} | {'met' if ratio >= 1.8 else 'missed'} |")
     for t in (1, 2):
-        lin = best(timed, set="linear", threads=t)
+        lin, lmp = best(timed, set="linear", threads=t), best(timed, set="lammps", threads=t)
         if lin:
-            ratio = lin["contact_steps_per_second"] / LAMMPS_CONTACT_STEPS[t]
-            md.append(f"| linear contact-steps/s ≥ LAMMPS gran/hooke/history ({LAMMPS_CONTACT_STEPS[t]:.3g}, peer record), "
-                      f"{t} thread(s) | {lin['contact_steps_per_second']:.3g} ({ratio:.2f} ×) | {'met' if ratio >= 1 else 'missed'} |")
+            if lmp:
+                ref, said = lmp["contact_steps_per_second"], f"{lmp['contact_steps_per_second']:.3g} in this run, {lmp['contacts_per_ball']:.2f} contacts per ball"
+            else:
+                ref, said = LAMMPS_CONTACT_STEPS[t], f"{LAMMPS_CONTACT_STEPS[t]:.3g}, peer record"
+            ratio = lin["contact_steps_per_second"] / ref
+            md.append(f"| linear contact-steps/s ≥ LAMMPS gran/hooke/history ({said}), {t} thread(s) against {t} "
+                      f"{'core' if t == 1 else 'ranks'} | {lin['contact_steps_per_second']:.3g} ({lin['contacts_per_ball']:.2f} "
+                      f"contacts per ball; {ratio:.2f} ×) | {'met' if ratio >= 1 else 'missed'} |")
 
     series = sorted((r for r in timed if r["set"] == "series"), key=lambda r: r["balls"])
     if len(series) >= 2:
