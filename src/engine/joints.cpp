@@ -12,6 +12,11 @@
 #include "search/neighbour_search.hpp"
 
 namespace crushlab {
+namespace {
+// How many joints ahead the step fetches a partner ball's record (measured: 48 gives the joint stage about
+// 10 % on an AVX2 EPYC at 30,000 balls, against 16 and 96; docs/performance.md).
+constexpr std::size_t kPrefetchJoints = 48;
+}  // namespace
 
 std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
     joint_params_ = p;
@@ -166,7 +171,14 @@ void Simulation::compute_joint_forces(double dt) {
                 }
                 queued = 0;
             };
+            const double* records = ball_records_.data();
             for (std::size_t k = block * kReductionBlock; k < end; ++k) {
+                // The partner ball of a joint a few groups ahead, fetched early: ball2 is the one that jumps.
+                if (k + kPrefetchJoints < m) {
+                    const double* ahead = records + kBallRecord * static_cast<std::size_t>(joints_.ball2[k + kPrefetchJoints]);
+                    __builtin_prefetch(ahead);
+                    __builtin_prefetch(ahead + kBallRecord - 1);
+                }
                 if (!joints_.active[k]) continue;
                 if (intact_kernel && joints_.type[k] == JointType::Bonded && joints_.bonded_elements[k] == elements) {
                     lanes[queued++] = static_cast<std::uint32_t>(k);

@@ -16,6 +16,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How many groups of contacts ahead the step fetches the partner balls' records.
+constexpr std::size_t kPrefetchGroups = 6;
+
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -227,6 +230,13 @@ void Simulation::compute_contact_forces() {
     const std::size_t rest = groups * kContactLanes;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::size_t g = 0; g < groups; ++g) {
+        // The partner balls of a group a few groups ahead, fetched early (as the joint step does).
+        if (g + kPrefetchGroups < groups)
+            for (std::size_t k = (g + kPrefetchGroups) * kContactLanes; k < (g + kPrefetchGroups + 1) * kContactLanes; ++k) {
+                const double* ahead = ball_records_.data() + kBallRecord * static_cast<std::size_t>(contacts_.ball2[k]);
+                __builtin_prefetch(ahead);
+                __builtin_prefetch(ahead + kBallRecord - 1);
+            }
         linear_contact_steps(contacts_, g * kContactLanes, view, p, dt);
     }
     for (std::size_t k = rest; k < m; ++k) contact_step(k, dt);
