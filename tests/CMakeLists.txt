@@ -8,6 +8,7 @@ add_executable(crushlab_tests
   contact/flat_joint_test.cpp
   contact/flat_joint_reference_test.cpp
   model/ball_store_test.cpp
+  model/contact_table_test.cpp
   search/neighbour_search_test.cpp
   engine/determinism_test.cpp
   engine/intact_kernel_test.cpp

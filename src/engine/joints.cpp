@@ -206,7 +206,10 @@ void Simulation::compute_joint_forces(double dt) {
         --joint_counts_.bonded_elements;
         joint_counts_.breakage_energy_j += ev.energy_j;
     }
-    // Deletions (serial, in joint order): the pair falls back to the linear model from the next step.
+    // Deletions (serial, in joint order): the pair falls back to the linear model from the next step. It
+    // joins the contact table at once, out of touch (the neighbour list stays as it is: the pair is now
+    // on it, and the time step, which counts an overlapping joined pair's linear stiffness, stays safe).
+    std::vector<BallPair> freed;
     for (std::size_t k = 0; k < m; ++k) {
         if (!joint_delete_[k] || !joints_.active[k]) continue;
         joints_.active[k] = 0;
@@ -214,7 +217,11 @@ void Simulation::compute_joint_forces(double dt) {
         joints_.moment2[k] = {};
         joint_counts_.bonded_elements -= joints_.bonded_elements[k];
         ++joint_counts_.deleted;
-        neighbours_valid_ = false;
+        freed.emplace_back(joints_.ball1[k], joints_.ball2[k]);
+    }
+    if (!freed.empty() && neighbours_valid_) {
+        contacts_.insert(freed, balls_.id);
+        adjacency_.build(contacts_, balls_.size());
     }
     times_.joints += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

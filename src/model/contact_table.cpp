@@ -49,6 +49,36 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     normal_force.assign(n, 0.0);
 }
 
+void BallContacts::insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids) {
+    if (added.empty()) return;
+    const std::size_t n = size() + added.size();
+    BallContacts merged;
+    merged.ball1.reserve(n); merged.ball2.reserve(n); merged.shear_force.reserve(n); merged.normal.reserve(n);
+    merged.force.reserve(n); merged.moment1.reserve(n); merged.moment2.reserve(n); merged.normal_force.reserve(n);
+    merged.touching.reserve(n);
+    auto take = [&](std::size_t o) {
+        merged.ball1.push_back(ball1[o]); merged.ball2.push_back(ball2[o]);
+        merged.shear_force.push_back(shear_force[o]); merged.normal.push_back(normal[o]);
+        merged.force.push_back(force[o]); merged.moment1.push_back(moment1[o]); merged.moment2.push_back(moment2[o]);
+        merged.normal_force.push_back(normal_force[o]); merged.touching.push_back(touching[o]);
+    };
+    auto add = [&](const BallPair& p) {
+        merged.ball1.push_back(p.first); merged.ball2.push_back(p.second);
+        merged.shear_force.emplace_back(); merged.normal.emplace_back(); merged.force.emplace_back();
+        merged.moment1.emplace_back(); merged.moment2.emplace_back(); merged.normal_force.push_back(0.0);
+        merged.touching.push_back(0);
+    };
+    std::size_t o = 0;
+    for (const BallPair& p : added) {
+        const auto key = std::make_pair(ids[p.first], ids[p.second]);
+        while (o < size() && key_less(std::make_pair(ids[ball1[o]], ids[ball2[o]]), key)) take(o++);
+        if (o < size() && std::make_pair(ids[ball1[o]], ids[ball2[o]]) == key) continue;  // already there
+        add(p);
+    }
+    while (o < size()) take(o++);
+    *this = std::move(merged);
+}
+
 void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::vector<std::uint64_t>& ids) {
     const std::size_t n = new_pairs.size();
     std::vector<Vec3> new_shear(n), new_normal(n);

@@ -27,6 +27,10 @@ struct BallContacts {
     /// Replaces the entries by new_pairs (sorted like the table), carrying the state of every pair that
     /// was already present; new pairs start with no shear force. ids: the balls' ids.
     void rebuild(const std::vector<BallPair>& new_pairs, const std::vector<std::uint64_t>& ids);
+    /// Adds the pairs `added` (sorted like the table; those already present are skipped) with no state and
+    /// nothing touching, keeping every entry's state and per-step results: a pair whose flat joint was
+    /// deleted joins the contacts without a neighbour search.
+    void insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids);
 };
 
 /// Ball–wall contacts, sorted by (ball id, wall index).

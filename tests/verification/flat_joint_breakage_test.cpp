@@ -118,8 +118,13 @@ TEST(FlatJointBreakage, FullyBrokenJointOpenedBeyondTheDeletionGapIsDeleted) {
     sim.balls().velocity[1] = {1.0, 0, 0};  // 1e-8 m a step: deleted after 100 steps past g_i
     sim.run(99);
     EXPECT_EQ(sim.joint_counts().deleted, 0u);
+    EXPECT_EQ(sim.ball_contacts().size(), 0u);  // the joined pair takes the joint's law, not the contact table's
+    const std::uint64_t rebuilds = sim.neighbour_rebuilds();
     sim.run(3);
     EXPECT_EQ(sim.joint_counts().deleted, 1u);
+    // The freed pair joined the contact table without a neighbour search.
+    EXPECT_EQ(sim.neighbour_rebuilds(), rebuilds);
+    ASSERT_EQ(sim.ball_contacts().size(), 1u);
     // Back into contact: the pair is a linear contact now (compression, no joint).
     sim.balls().velocity[1] = {-1.0, 0, 0};
     sim.run(120);
