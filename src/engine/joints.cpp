@@ -148,7 +148,11 @@ void Simulation::compute_joint_forces(double dt) {
             joints_.moment2[k] = joints_.moment2[k] + cross(xc - b.position[j], f);
             return r.slip_work_j;
         };
-#pragma omp for schedule(static)
+        // Blocks are handed out as threads come free: a block of broken joints (the reference path, several
+        // times an intact joint's cost) sits where the specimen cracks, so equal shares would leave one
+        // thread waiting. Each block writes only its own slots and the events are sorted below: the
+        // schedule changes no bits.
+#pragma omp for schedule(dynamic, 1)
         for (std::size_t block = 0; block < slip_parts.size(); ++block) {
             double block_slip = 0.0;
             const std::size_t end = std::min(m, (block + 1) * kReductionBlock);
