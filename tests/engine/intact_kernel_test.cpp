@@ -7,6 +7,7 @@
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
+#include "support/bitwise.hpp"
 #include "support/breakable_material.hpp"
 
 namespace crushlab {
@@ -60,12 +61,7 @@ SqueezeResult squeeze(bool reference, int rings, int sectors, int steps) {
     return r;
 }
 
-template <class T>
-std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
-    std::size_t n = a.size() == b.size() ? 0 : 1;
-    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) n += !(a[k] == b[k]);
-    return n;
-}
+using test::differing;
 
 void expect_same(const SqueezeResult& fast, const SqueezeResult& ref) {
     EXPECT_EQ(differing(fast.position, ref.position), 0u);

@@ -10,6 +10,7 @@
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
+#include "support/bitwise.hpp"
 
 namespace crushlab {
 namespace {
@@ -78,12 +79,7 @@ ShakeResult shake(bool reference, int steps, double alpha) {
     return r;
 }
 
-template <class T>
-std::size_t differing(const std::vector<T>& a, const std::vector<T>& b) {
-    std::size_t n = a.size() == b.size() ? 0 : 1;
-    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) n += !(a[k] == b[k]);
-    return n;
-}
+using test::differing;
 
 void expect_same(const ShakeResult& fast, const ShakeResult& ref) {
     EXPECT_EQ(differing(fast.position, ref.position), 0u);
