@@ -26,15 +26,14 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
                                double dt) {
     Pack3 p_i, p_j, v_i, v_j, w_i, w_j;
     Pack r_i, r_j;
-    Mask was{};
     const double* rows_i[L];
     const double* rows_j[L];
     for (int l = 0; l < L; ++l) {
         const std::size_t k = k0 + static_cast<std::size_t>(l);
         rows_i[l] = b.packed + kBallRecord * static_cast<std::size_t>(c.ball1[k]);
         rows_j[l] = b.packed + kBallRecord * static_cast<std::size_t>(c.ball2[k]);
-        was[l] = c.touching[k] ? -1 : 0;
     }
+    const Mask was = load_flags(&c.touching[k0]);
     ball_places(rows_i, p_i, r_i);
     ball_places(rows_j, p_j, r_j);
     const Pack3 d = p_j - p_i;
@@ -49,7 +48,7 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
         store_vec3(&c.moment1[k0], zero);
         store_vec3(&c.moment2[k0], zero);
         store(&c.normal_force[k0], Pack{});
-        for (int l = 0; l < L; ++l) c.touching[k0 + static_cast<std::size_t>(l)] = 0;
+        store_flags(&c.touching[k0], Mask{});
         return;
     }
     ball_motions(rows_i, v_i, w_i);
@@ -100,8 +99,10 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
     const Pack limit = p.friction * fn;
     const Pack fs_mag2 = norm2(fs);
     const Mask slides = fs_mag2 > limit * limit;
-    const Pack scale = fs_mag2 > 0.0 ? limit / sqrt(fs_mag2) : Pack{};
-    fs = select(slides, fs * scale, fs);
+    if (any(slides)) {  // a square root and a division the lanes that stick do not need
+        const Pack scale = fs_mag2 > 0.0 ? limit / sqrt(fs_mag2) : Pack{};
+        fs = select(slides, fs * scale, fs);
+    }
     const Pack3 force = n * fn + fs;
 
     // Results, with the zeros of a pair out of contact.
@@ -111,7 +112,7 @@ CRUSHLAB_LANE void linear_body(BallContacts& c, std::size_t k0, const JointBallV
     store(&c.normal_force[k0], touch ? fn : Pack{});
     store_vec3(&c.shear_force[k0], select(touch, fs, zero));
     store_vec3(&c.normal[k0], select(touch, n, normal_old));
-    for (int l = 0; l < L; ++l) c.touching[k0 + static_cast<std::size_t>(l)] = touch[l] ? 1 : 0;
+    store_flags(&c.touching[k0], touch);
 }
 
 // The engine's group of kContactLanes contacts, in vectors of L.

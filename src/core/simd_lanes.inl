@@ -63,12 +63,11 @@ CRUSHLAB_LANE Pack permute(const Pack& a, const Pack& b, const Index& m) {
 #endif
 }
 
-CRUSHLAB_LANE Pack load(const void* at) {
-    Pack p;
-    __builtin_memcpy(&p, at, sizeof p);
-    return p;
-}
-CRUSHLAB_LANE void store(void* at, const Pack& p) { __builtin_memcpy(at, &p, sizeof p); }
+// Whole-vector loads and stores at any double's address (one unaligned move each: a memcpy of a
+// staging array would let GCC copy through the stack).
+typedef double UnalignedPack __attribute__((vector_size(sizeof(double) * L), aligned(alignof(double)), may_alias));
+CRUSHLAB_LANE Pack load(const void* at) { return *static_cast<const UnalignedPack*>(at); }
+CRUSHLAB_LANE void store(void* at, const Pack& p) { *static_cast<UnalignedPack*>(at) = p; }
 
 // Lane l of the result takes value S·l + C of the packs laid end to end, for the lanes pack Q holds, and
 // keeps `out` elsewhere (the index vector is a constant once the loop is unrolled).
@@ -185,6 +184,19 @@ CRUSHLAB_LANE void ball_motions(const double* const* rows, Pack3& velocity, Pack
 CRUSHLAB_LANE void ball_lanes(const double* const* rows, Pack3& position, Pack& radius, Pack3& velocity, Pack3& spin) {
     ball_places(rows, position, radius);
     ball_motions(rows, velocity, spin);
+}
+
+// One byte a lane (0 or 1: the tables' flags), read and written as one small vector and widened to, or
+// narrowed from, a lane mask.
+typedef unsigned char Flags __attribute__((vector_size(L)));
+CRUSHLAB_LANE Mask load_flags(const std::uint8_t* at) {
+    Flags f;
+    __builtin_memcpy(&f, at, sizeof f);
+    return __builtin_convertvector(f, Mask) != 0;
+}
+CRUSHLAB_LANE void store_flags(std::uint8_t* at, const Mask& m) {
+    const Flags f = __builtin_convertvector(m & 1, Flags);
+    __builtin_memcpy(at, &f, sizeof f);
 }
 
 // True when any lane of the mask is set.

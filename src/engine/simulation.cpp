@@ -344,16 +344,15 @@ void Simulation::gather_forces() {
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
         const BallContacts& c = contacts_;
+        // Without a branch on the ball's side (another coin toss): f + (−1)·F has the bits of f − F.
+        const Vec3* const moments[2] = {c.moment1.data(), c.moment2.data()};
+        static constexpr double kSign[2] = {-1.0, 1.0};
         for (std::uint32_t e = adjacency_.offsets[i]; e < adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t entry = adjacency_.entries[e];
             const std::uint32_t k = entry >> 1;
-            if (entry & 1u) {
-                f += c.force[k];
-                m += c.moment2[k];
-            } else {
-                f -= c.force[k];
-                m += c.moment1[k];
-            }
+            const std::uint32_t second = entry & 1u;
+            f += c.force[k] * kSign[second];
+            m += moments[second][k];
         }
         for (std::uint32_t e = wall_adjacency_.offsets[i]; e < wall_adjacency_.offsets[i + 1]; ++e) {
             const std::uint32_t k = wall_adjacency_.entries[e];
