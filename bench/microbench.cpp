@@ -1,13 +1,16 @@
 // Google Benchmark micro-benchmarks (bench/run.sh runs them; docs/performance.md): the memory bandwidth
 // of this machine (a STREAM triad, the roofline's bandwidth) and the bonded step with the intact-joint
-// kernel against the reference joint path on the same bonded packing.
+// kernel against the reference joint path on the same bonded packing; and the closed-part integral of a
+// broken element whose hinge line crosses it (the costly case of a cracked specimen's joints).
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
 
+#include <cmath>
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "contact/flat_joint_geometry.hpp"
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
@@ -73,6 +76,30 @@ void BM_BondedStepIntactKernel(benchmark::State& state) { joint_step(state, fals
 void BM_BondedStepReferenceKernel(benchmark::State& state) { joint_step(state, true); }
 BENCHMARK(BM_BondedStepIntactKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BondedStepReferenceKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// closed_gap_integral on the paper's layout (1 ring, 3 sectors, unit radius) for gaps whose zero line
+// crosses the disk (|g_s| < |∇g|), in every direction: the partly closed elements of a broken joint.
+void BM_ClosedGapIntegralPartlyClosed(benchmark::State& state) {
+    const std::vector<FlatJointElement> elements = flat_joint_elements(1.0, 1, 3);
+    struct Case {
+        double g_s, a, c;
+    };
+    std::vector<Case> cases(4096);
+    Rng rng(3);
+    for (Case& k : cases) {
+        const double b = 1e-4, phi = rng.uniform(-3.14159, 3.14159);
+        k = {b * rng.uniform(-0.95, 0.95), b * std::cos(phi), b * std::sin(phi)};
+    }
+    double sum = 0.0;
+    for (auto _ : state)
+        for (const Case& k : cases)
+            for (const FlatJointElement& e : elements) sum += closed_gap_integral(k.g_s, k.a, k.c, e).gap_area_m3;
+    benchmark::DoNotOptimize(sum);
+    state.counters["elements_per_second"] = benchmark::Counter(
+        static_cast<double>(cases.size() * elements.size()) * static_cast<double>(state.iterations()),
+        benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedGapIntegralPartlyClosed)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

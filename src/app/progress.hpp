@@ -18,9 +18,12 @@ inline std::string format_duration(double s) {
     return buf;
 }
 
+/// A resumed run passes the step it resumed at and the wall time its earlier sessions ran: the rate is
+/// that of this session's own steps, the elapsed time and the ETA those of the whole run.
 class Progress {
 public:
-    explicit Progress(bool enabled) : enabled_(enabled), start_(Clock::now()), last_(start_) {}
+    explicit Progress(bool enabled, unsigned long long first_step = 0, double elapsed_before_s = 0.0)
+        : enabled_(enabled), first_step_(first_step), before_s_(elapsed_before_s), start_(Clock::now()), last_(start_) {}
     /// Reports fraction done (0..1) of the stop criterion after `steps` steps, with an optional line of
     /// detail; prints at most once a second. A negative fraction means unknown (no percentage, no ETA).
     void update(double fraction, unsigned long long steps, bool force = false, const std::string& detail = "") {
@@ -28,8 +31,9 @@ public:
         const auto now = Clock::now();
         if (!force && now - last_ < std::chrono::seconds(1)) return;
         last_ = now;
-        const double elapsed = std::chrono::duration<double>(now - start_).count();
-        const double rate = elapsed > 0 ? static_cast<double>(steps) / elapsed : 0.0;
+        const double session = std::chrono::duration<double>(now - start_).count();
+        const double elapsed = before_s_ + session;
+        const double rate = session > 0 && steps >= first_step_ ? static_cast<double>(steps - first_step_) / session : 0.0;
         const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
         if (fraction < 0.0)
             std::fprintf(stderr, "  step %llu  %.3g steps/s  elapsed %s  %s\n", steps, rate, format_duration(elapsed).c_str(),
@@ -44,6 +48,8 @@ public:
 private:
     using Clock = std::chrono::steady_clock;
     bool enabled_;
+    unsigned long long first_step_;
+    double before_s_;
     Clock::time_point start_, last_;
 };
 

@@ -173,7 +173,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         sim.save_state(w);
         write_checkpoint_file(checkpoint_path.string(), c.text_hash, "run", w);
     };
-    Progress progress(o.progress);
+    Progress progress(o.progress, sim.step_count(), wall_before_s);
     auto fraction = [&]() {
         return c.stop.steps ? static_cast<double>(sim.step_count()) / static_cast<double>(c.stop.steps)
                             : sim.time_s() / c.stop.duration_s;

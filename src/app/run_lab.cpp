@@ -230,7 +230,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         if (fs::exists(checkpoint_path)) j["checkpoint"] = kCheckpointFile;
         write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
     };
-    Progress progress(o.progress);
+    Progress progress(o.progress, sim.step_count(), wall_before_s);
     if (!resuming) {
         snapshot("initial");
         history.row(test.sample());

@@ -111,6 +111,10 @@ std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, in
             e.r_out_m = r_out;
             e.angle_lo_rad = two_pi * (static_cast<double>(j) / n_a);
             e.angle_hi_rad = two_pi * (static_cast<double>(j + 1) / n_a);
+            e.cos_lo = cos_pi(2.0 * (static_cast<double>(j) / n_a));
+            e.sin_lo = sin_pi(2.0 * (static_cast<double>(j) / n_a));
+            e.cos_hi = cos_pi(2.0 * (static_cast<double>(j + 1) / n_a));
+            e.sin_hi = sin_pi(2.0 * (static_cast<double>(j + 1) / n_a));
             e.area_m2 = area;
             e.centroid_radius_m = rho;
             const double mid = static_cast<double>(2 * j + 1) / n_a;  // mid-angle / π
@@ -170,35 +174,53 @@ ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const Flat
     if (r_in > 0.0 || d != 0.0) th_in = std::atan2(q_in, -d);
     const double t1 = std::min(th_in, th_out), t2 = std::max(th_in, th_out);
 
-    // Break points: the element's ends and ±t1, ±t2 + 2πk strictly inside it (at most 2 + 4·2).
+    // Break points: the element's ends and ±t1, ±t2 + 2πk strictly inside it (at most 2 + 4·2), each with
+    // its sine and cosine, which need no trigonometric call: the ends are the element's sides turned by −φ
+    // (angle differences of the layout's exact values and cos φ = a/b, sin φ = c/b); ±θ_r + 2πk has the
+    // cosine −d/r and the sine ±q_r/r of the point (−d, ±q_r) where the line meets the circle r (the
+    // clamp and the r = 0 cases give the angles atan2 gives there: 0, π or π/2).
     const double th_lo = e.angle_lo_rad - phi;
     const double th_hi = e.angle_hi_rad - phi;
     const double width = th_hi - th_lo;
-    double pts[12];
+    struct Point {
+        double angle, sin, cos;
+    };
+    const auto on_circle = [d](double r, double q, double angle) {
+        if (r > 0.0) return Point{angle, q / r, std::clamp(-d / r, -1.0, 1.0)};
+        if (d != 0.0) return Point{angle, 0.0, d > 0.0 ? -1.0 : 1.0};
+        return Point{angle, 1.0, 0.0};
+    };
+    const Point out_point = on_circle(r_out, q_out, th_out), in_point = on_circle(r_in, q_in, th_in);
+    const Point bases[4] = {
+        th_in <= th_out ? in_point : out_point,
+        th_in <= th_out ? Point{-in_point.angle, -in_point.sin, in_point.cos} : Point{-out_point.angle, -out_point.sin, out_point.cos},
+        th_in <= th_out ? out_point : in_point,
+        th_in <= th_out ? Point{-out_point.angle, -out_point.sin, out_point.cos} : Point{-in_point.angle, -in_point.sin, in_point.cos}};
+    Point pts[12];
     int n = 0;
-    pts[n++] = th_lo;
-    const double bases[4] = {t1, -t1, t2, -t2};
-    for (const double t : bases) {
-        double u = t - th_lo;
+    pts[n++] = {th_lo, e.sin_lo * cos_phi - e.cos_lo * sin_phi, e.cos_lo * cos_phi + e.sin_lo * sin_phi};
+    for (const Point& t : bases) {
+        double u = t.angle - th_lo;
         u -= two_pi * std::floor(u / two_pi);  // [0, 2π]
         for (; u < width && n < 11; u += two_pi)
-            if (u > 0.0) pts[n++] = th_lo + u;
+            if (u > 0.0) pts[n++] = {th_lo + u, t.sin, t.cos};
     }
-    pts[n++] = th_hi;
+    pts[n++] = {th_hi, e.sin_hi * cos_phi - e.cos_hi * sin_phi, e.cos_hi * cos_phi + e.sin_hi * sin_phi};
     for (int i = 2; i < n - 1; ++i)  // insertion sort of the interior points (the ends are the extremes)
-        for (int j = i; j > 1 && pts[j - 1] > pts[j]; --j) std::swap(pts[j - 1], pts[j]);
+        for (int j = i; j > 1 && pts[j - 1].angle > pts[j].angle; --j) std::swap(pts[j - 1], pts[j]);
 
     ArcSums outer, inner;
     Moments line;  // fans to the hinge line, signed
-    double s_prev = std::sin(pts[0]), c_prev = std::cos(pts[0]);
     for (int k = 0; k + 1 < n; ++k) {
-        const double ta = pts[k], tb = pts[k + 1];
-        const double sa = s_prev, ca = c_prev;
-        const double sb = std::sin(tb), cb = std::cos(tb);
-        s_prev = sb;
-        c_prev = cb;
+        const double ta = pts[k].angle, tb = pts[k + 1].angle;
+        const double sa = pts[k].sin, ca = pts[k].cos, sb = pts[k + 1].sin, cb = pts[k + 1].cos;
         if (!(tb > ta)) continue;
-        const double mid = std::abs(std::remainder(0.5 * (ta + tb), two_pi));
+        // |mid| wrapped into [0, π]: the angles lie within (−2π, 4π), and each subtraction of 2π is exact
+        // there (Sterbenz), so this is |remainder(mid, 2π)| without the library call.
+        double mid = 0.5 * (ta + tb);
+        while (mid > pi) mid -= two_pi;
+        while (mid < -pi) mid += two_pi;
+        mid = std::abs(mid);
         if (mid < t1) continue;  // open along the whole ray
         if (mid >= t2) {         // closed along the whole ray
             outer.add(ta, sa, ca, tb, sb, cb);

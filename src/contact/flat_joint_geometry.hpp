@@ -16,6 +16,7 @@ namespace crushlab {
 struct FlatJointElement {
     double r_in_m = 0.0, r_out_m = 0.0;             ///< ring radii [m], 0 ≤ r_in < r_out
     double angle_lo_rad = 0.0, angle_hi_rad = 0.0;  ///< sector angles from t1 towards t2 [rad]
+    double cos_lo = 1.0, sin_lo = 0.0, cos_hi = 1.0, sin_hi = 0.0;  ///< their cosines and sines (exact layout values)
     double area_m2 = 0.0;            ///< A_e = h (r_out² − r_in²) [m²]
     double centroid_radius_m = 0.0;  ///< ρ_e = (2/3)(r_out³ − r_in³)/(r_out² − r_in²)·sin h/h [m]
     double centroid_x_m = 0.0, centroid_y_m = 0.0;  ///< centroid in the (t1, t2) plane [m]
