@@ -90,10 +90,13 @@ void BM_ClosedGapIntegralPartlyClosed(benchmark::State& state) {
         const double b = 1e-4, phi = rng.uniform(-3.14159, 3.14159);
         k = {b * rng.uniform(-0.95, 0.95), b * std::cos(phi), b * std::sin(phi)};
     }
+    // As a joint's element loop does it: the hinge once for the ring, then each element.
     double sum = 0.0;
     for (auto _ : state)
-        for (const Case& k : cases)
-            for (const FlatJointElement& e : elements) sum += closed_gap_integral(k.g_s, k.a, k.c, e).gap_area_m3;
+        for (const Case& k : cases) {
+            const GapHinge h = gap_hinge(k.g_s, k.a, k.c, elements[0].r_in_m, elements[0].r_out_m);
+            for (const FlatJointElement& e : elements) sum += closed_gap_integral(h, e).gap_area_m3;
+        }
     benchmark::DoNotOptimize(sum);
     state.counters["elements_per_second"] = benchmark::Counter(
         static_cast<double>(cases.size() * elements.size()) * static_cast<double>(state.iterations()),

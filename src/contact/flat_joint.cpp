@@ -121,6 +121,9 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
     Vec2* __restrict shears = t.element_shear_n.data() + first;
     double* __restrict normals = t.element_normal_n.data() + first;
     int bonded_left = t.bonded_elements[k];
+    // The gap's zero line against the current ring's circles, computed once for the ring's elements.
+    GapHinge hinge;
+    bool hinge_set = false;
     for (int e = 0; e < element_count; ++e) {
         const FlatJointElement& u = unit[e];
         const double area = u.area_m2 * r2;
@@ -160,7 +163,11 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
         }
         if (state != ElementState::Bonded) {
             // Compression only, integrated exactly over the closed part; Coulomb slip.
-            const ClosedGapIntegral closed = closed_gap_integral(g_s, a, c, u);
+            if (!hinge_set || hinge.r_in != u.r_in_m || hinge.r_out != u.r_out_m) {
+                hinge = gap_hinge(g_s, a, c, u.r_in_m, u.r_out_m);
+                hinge_set = true;
+            }
+            const ClosedGapIntegral closed = closed_gap_integral(hinge, u);
             normal_force = kn * closed.gap_area_m3 * r2;
             mx = kn * closed.gap_moment_x_m4 * r3;
             my = kn * closed.gap_moment_y_m4 * r3;

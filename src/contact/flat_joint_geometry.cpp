@@ -151,55 +151,78 @@ std::vector<FlatJointElement> flat_joint_elements(double radius_m, int rings, in
 // q on a ray is clamped to the part of the line inside the annulus, so that |q| ≤ r_out even when cos θ
 // rounds to zero near a hinge through the centre (d → 0). Each piece then contributes O(r_out²) area
 // whatever the rounding, and the errors stay O(ε) of the element's scale A_e·r_out·b.
-ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept {
-    const double r_out = e.r_out_m, r_in = e.r_in_m;
+GapHinge gap_hinge(double g_s, double a, double c, double r_in, double r_out) noexcept {
+    using Point = GapHinge::Point;
+    GapHinge h;
+    h.g_s = g_s, h.a = a, h.c = c, h.r_in = r_in, h.r_out = r_out;
     const double b = std::sqrt(a * a + c * c);
     const double reach = b * r_out;  // max |g − g_s| over the disk ρ ≤ r_out
-    if (g_s >= reach) return {};     // g ≥ 0 on the whole element (includes g ≡ 0)
-    if (g_s <= -reach) return full_gap_integral(g_s, a, c, e);  // g ≤ 0 everywhere, g < 0 but on a null set
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    if (!(b > 0.0) || !std::isfinite(b)) return {nan, nan, nan, nan};  // only NaN or infinite input
+    h.b = b;
+    if (g_s >= reach) return h;      // g ≥ 0 on the whole ring (includes g ≡ 0)
+    h.side = GapHinge::Side::Closed;
+    if (g_s <= -reach) return h;     // g ≤ 0 everywhere, g < 0 but on a null set
+    h.side = GapHinge::Side::Invalid;
+    if (!(b > 0.0) || !std::isfinite(b)) return h;  // only NaN or infinite input
+    h.side = GapHinge::Side::Crossing;
     // Now |g_s| < b·r_out: the hinge line crosses the open disk ρ < r_out.
     const double d = std::clamp(g_s / b, -r_out, r_out);
-    const double cos_phi = a / b, sin_phi = c / b;
-    const double phi = std::atan2(c, a);
+    h.d = d;
+    h.cos_phi = a / b, h.sin_phi = c / b;
+    h.phi = std::atan2(c, a);
 
     // |q| of the hinge line's points on the two circles (0 where the line misses the circle), and their
     // angles θ_r = atan2(q_r, −d) = acos(−d/r) (clamped).
     // (std::max(0.0, x) gives +0 for x = −0, e.g. an underflowed −d², so that atan2 sees q ≥ +0.)
     const double q_out = std::sqrt(std::max(0.0, (r_out - d) * (r_out + d)));
     const double q_in = std::sqrt(std::max(0.0, (r_in - d) * (r_in + d)));
+    h.q_out = q_out, h.q_in = q_in;
     const double th_out = std::atan2(q_out, -d);
     double th_in = 0.5 * pi;  // r_in = 0, d = 0: closed for |θ| > π/2
     if (r_in > 0.0 || d != 0.0) th_in = std::atan2(q_in, -d);
-    const double t1 = std::min(th_in, th_out), t2 = std::max(th_in, th_out);
+    h.t1 = std::min(th_in, th_out), h.t2 = std::max(th_in, th_out);
 
-    // Break points: the element's ends and ±t1, ±t2 + 2πk strictly inside it (at most 2 + 4·2), each with
-    // its sine and cosine, which need no trigonometric call: the ends are the element's sides turned by −φ
-    // (angle differences of the layout's exact values and cos φ = a/b, sin φ = c/b); ±θ_r + 2πk has the
-    // cosine −d/r and the sine ±q_r/r of the point (−d, ±q_r) where the line meets the circle r (the
-    // clamp and the r = 0 cases give the angles atan2 gives there: 0, π or π/2).
-    const double th_lo = e.angle_lo_rad - phi;
-    const double th_hi = e.angle_hi_rad - phi;
-    const double width = th_hi - th_lo;
-    struct Point {
-        double angle, sin, cos;
-    };
+    // The split angles ±t1, ±t2 with their sines and cosines, which need no trigonometric call: ±θ_r has the
+    // cosine −d/r and the sine ±q_r/r of the point (−d, ±q_r) where the line meets the circle r (the clamp
+    // and the r = 0 cases give the angles atan2 gives there: 0, π or π/2).
     const auto on_circle = [d](double r, double q, double angle) {
         if (r > 0.0) return Point{angle, q / r, std::clamp(-d / r, -1.0, 1.0)};
         if (d != 0.0) return Point{angle, 0.0, d > 0.0 ? -1.0 : 1.0};
         return Point{angle, 1.0, 0.0};
     };
     const Point out_point = on_circle(r_out, q_out, th_out), in_point = on_circle(r_in, q_in, th_in);
-    const Point bases[4] = {
-        th_in <= th_out ? in_point : out_point,
-        th_in <= th_out ? Point{-in_point.angle, -in_point.sin, in_point.cos} : Point{-out_point.angle, -out_point.sin, out_point.cos},
-        th_in <= th_out ? out_point : in_point,
-        th_in <= th_out ? Point{-out_point.angle, -out_point.sin, out_point.cos} : Point{-in_point.angle, -in_point.sin, in_point.cos}};
+    const Point& lo = th_in <= th_out ? in_point : out_point;
+    const Point& hi = th_in <= th_out ? out_point : in_point;
+    h.bases[0] = lo;
+    h.bases[1] = {-lo.angle, -lo.sin, lo.cos};
+    h.bases[2] = hi;
+    h.bases[3] = {-hi.angle, -hi.sin, hi.cos};
+    return h;
+}
+
+ClosedGapIntegral closed_gap_integral(const GapHinge& h, const FlatJointElement& e) noexcept {
+    using Point = GapHinge::Point;
+    switch (h.side) {
+        case GapHinge::Side::Open: return {};
+        case GapHinge::Side::Closed: return full_gap_integral(h.g_s, h.a, h.c, e);
+        case GapHinge::Side::Invalid: {
+            constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+            return {nan, nan, nan, nan};
+        }
+        case GapHinge::Side::Crossing: break;
+    }
+    const double g_s = h.g_s, b = h.b, d = h.d, cos_phi = h.cos_phi, sin_phi = h.sin_phi, phi = h.phi;
+    const double r_out = h.r_out, r_in = h.r_in, q_out = h.q_out, q_in = h.q_in, t1 = h.t1, t2 = h.t2;
+
+    // Break points: the element's ends and ±t1, ±t2 + 2πk strictly inside it (at most 2 + 4·2), each with
+    // its sine and cosine: the ends are the element's sides turned by −φ (angle differences of the
+    // layout's exact values and cos φ = a/b, sin φ = c/b); ±t + 2πk has those of ±t.
+    const double th_lo = e.angle_lo_rad - phi;
+    const double th_hi = e.angle_hi_rad - phi;
+    const double width = th_hi - th_lo;
     Point pts[12];
     int n = 0;
     pts[n++] = {th_lo, e.sin_lo * cos_phi - e.cos_lo * sin_phi, e.cos_lo * cos_phi + e.sin_lo * sin_phi};
-    for (const Point& t : bases) {
+    for (const Point& t : h.bases) {
         double u = t.angle - th_lo;
         u -= two_pi * std::floor(u / two_pi);  // [0, 2π]
         for (; u < width && n < 11; u += two_pi)

@@ -40,13 +40,34 @@ struct ClosedGapIntegral {
     double closed_area_m2 = 0.0;   ///< area where g < 0 [m²]; full_gap_integral: A_e
 };
 
+/// The zero line of a gap field g = g_s + a·x + c·y against the circles of one ring r_in ≤ ρ ≤ r_out: the
+/// part of closed_gap_integral that depends on the gap and the ring but not on the sector, so that a
+/// joint computes it once per ring rather than once per element (gap_hinge; the results are the same).
+struct GapHinge {
+    enum class Side : unsigned char { Open, Closed, Crossing, Invalid };  ///< g ≥ 0, g ≤ 0 on the ring; NaN input
+    struct Point {
+        double angle = 0.0, sin = 0.0, cos = 1.0;
+    };
+    Side side = Side::Open;
+    double g_s = 0.0, a = 0.0, c = 0.0, r_in = 0.0, r_out = 0.0;
+    double b = 0.0, d = 0.0, cos_phi = 1.0, sin_phi = 0.0, phi = 0.0;  ///< |∇g|, g_s/|∇g|, ∇g's direction
+    double q_in = 0.0, q_out = 0.0, t1 = 0.0, t2 = 0.0;                 ///< the line on the circles
+    Point bases[4];                                                     ///< ±t1, ±t2 with their sines, cosines
+};
+GapHinge gap_hinge(double g_s, double a, double c, double r_in, double r_out) noexcept;
+
+/// closed_gap_integral below, for an element of the ring `h` was computed for.
+ClosedGapIntegral closed_gap_integral(const GapHinge& h, const FlatJointElement& e) noexcept;
+
 /// Exact compression-only integral over element e of the gap g = g_s + a·x + c·y (g_s [m] the gap at the
 /// interface centre, a and c [m/m] its in-plane gradient): only the closed part (g < 0) counts. Closed
 /// form (no quadrature), accurate to rounding, about 1e-15 of the fully closed element's scale
 /// A_e·r_out·|∇g|; correct for a uniform gap, g_s = 0, hinge lines through or tangent to the element,
 /// sector boundaries on the zero line, full rings (N_α = 1) and the innermost ring (r_in = 0).
 /// Never allocates, throws or logs; NaN input gives NaN output.
-ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept;
+inline ClosedGapIntegral closed_gap_integral(double g_s, double a, double c, const FlatJointElement& e) noexcept {
+    return closed_gap_integral(gap_hinge(g_s, a, c, e.r_in_m, e.r_out_m), e);
+}
 
 /// Integral of the same gap over the whole element (bonded elements, both signs carry load):
 /// ∫g dA = A_e·g(centroid), ∫g·x dA, ∫g·y dA from the element's own moments and the parallel-axis terms;
