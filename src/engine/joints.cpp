@@ -122,21 +122,25 @@ void Simulation::compute_joint_forces(double dt) {
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
         // The reference path of one joint: kinematics, flat_joint_step, moments about the ball centres.
+        // The two balls come from their packed records (the values of the ball arrays, copied this step):
+        // one or two cache lines a ball instead of four arrays.
         auto reference_step = [&](std::size_t k) {
             const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
-            const Vec3 d = b.position[j] - b.position[i];
+            const double* ri = ball_records_.data() + kBallRecord * static_cast<std::size_t>(i);
+            const double* rj = ball_records_.data() + kBallRecord * static_cast<std::size_t>(j);
+            const Vec3 p_i{ri[0], ri[1], ri[2]}, v_i{ri[4], ri[5], ri[6]}, w_i{ri[7], ri[8], ri[9]};
+            const Vec3 p_j{rj[0], rj[1], rj[2]}, v_j{rj[4], rj[5], rj[6]}, w_j{rj[7], rj[8], rj[9]};
+            const Vec3 d = p_j - p_i;
             const double dist = norm(d);
             const Vec3 n = dist > 0.0 ? d * (1.0 / dist) : joints_.normal[k];
-            const double gap = dist - b.radius[i] - b.radius[j];
-            const Vec3 xc = b.position[i] + n * (b.radius[i] + 0.5 * gap);
-            const Vec3 vrel = (b.velocity[j] + cross(b.spin[j], xc - b.position[j])) -
-                              (b.velocity[i] + cross(b.spin[i], xc - b.position[i]));
+            const double gap = dist - ri[3] - rj[3];
+            const Vec3 xc = p_i + n * (ri[3] + 0.5 * gap);
+            const Vec3 vrel = (v_j + cross(w_j, xc - p_j)) - (v_i + cross(w_i, xc - p_i));
             const Vec3 step_disp = vrel * dt;
             const double dn = dot(step_disp, n);
-            const Vec3 rotation = (b.spin[j] - b.spin[i]) * dt;
+            const Vec3 rotation = (w_j - w_i) * dt;
             const double twist = dot(rotation, n);
-            const JointKinematics kin{n, xc, step_disp - n * dn, dn, rotation - n * twist, twist,
-                                      (b.spin[i] + b.spin[j]) * (0.5 * dt)};
+            const JointKinematics kin{n, xc, step_disp - n * dn, dn, rotation - n * twist, twist, (w_i + w_j) * (0.5 * dt)};
             const std::size_t before = events.size();
             const JointStepResult r = flat_joint_step(joints_, k, kin, joint_params_, events);
             for (std::size_t e = before; e < events.size(); ++e) {
@@ -145,7 +149,7 @@ void Simulation::compute_joint_forces(double dt) {
             }
             joint_delete_[k] = r.delete_joint;
             const Vec3& f = joints_.force[k];
-            joints_.moment2[k] = joints_.moment2[k] + cross(xc - b.position[j], f);
+            joints_.moment2[k] = joints_.moment2[k] + cross(xc - p_j, f);
             return r.slip_work_j;
         };
         // Blocks are handed out as threads come free: a block of broken joints (the reference path, several
