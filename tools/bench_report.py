@@ -99,9 +99,13 @@ def main():
     if micro:
         md += ["", "| micro-benchmark | threads | result |", "|---|---|---|"]
         for b in micro["benchmarks"]:
-            name = b["name"].split("/")[0]
-            threads = b["name"].split("/")[1]
-            if "bytes_per_second" in b:
+            parts = b["name"].split("/")
+            name = parts[0]
+            threads = parts[1] if len(parts) > 1 and parts[1].isdigit() else "1"
+            if "elements_per_second" in b:
+                md.append(f"| {name} (paper's layout, hinge line inside) | {threads} | "
+                          f"{b['elements_per_second']:.3g} elements/s |")
+            elif "bytes_per_second" in b:
                 md.append(f"| {name} | {threads} | {b['bytes_per_second'] / 1e9:.1f} GB/s |")
             elif "joint_steps_per_second" in b:
                 md.append(f"| {name} (8,000 bonded balls) | {threads} | {b['joint_steps_per_second']:.3g} joint-steps/s, "
