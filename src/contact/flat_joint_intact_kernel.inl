@@ -6,8 +6,10 @@
 // Every arithmetic expression below is the one of the reference path (Simulation::compute_joint_forces's
 // kinematics, ContactFrameRotation, flat_joint_step and the moment transfer to the ball centres), in the
 // same order, and the build compiles without floating-point contraction; so each lane gives the
-// reference's bits, whatever the vector width. What is left out is only what an intact joint never needs:
-// the broken and unbonded elements, the event log, the divisions of the strength checks (done on N and A
+// reference's bits, whatever the vector width. What is left out is only what these joints never need: the
+// exact integral over the closed part of an element the gap's zero line crosses (such a joint is handed
+// back; an unbonded element here lies wholly open, where it carries nothing, or wholly closed, where its
+// closed part is the whole element), the event log, the divisions of the strength checks (done on N and A
 // instead of σ = N/A, with a margin that hands the joint back to the reference path whenever the two could
 // disagree), and the large-rotation branch of the frame rotation.
 
@@ -20,7 +22,8 @@ constexpr double kStrengthMargin = 1e-9;
 // the element arrays of consecutive joints move as whole vectors too.
 template <int E>
 CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b,
-                                        double dt, double stiffness_ratio, std::uint8_t* delete_joint) {
+                                        double dt, const FlatJointParams& p, std::uint8_t* delete_joint,
+                                        double* slip_work) {
     const int elements = E > 0 ? E : t.elements_per_joint;
     const FlatJointElement* unit = t.unit_elements.data();
     // The queue is in ascending joint order: L lanes spanning L − 1 are L consecutive joints.
@@ -113,38 +116,81 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     const Pack2 shear_step{dot(shear_inc, t1), dot(shear_inc, t2)};
     const Pack2 slide{slide_old.x + shear_step.x, slide_old.y + shear_step.y};
     const Pack gap = gap_old + dn;
-    const Pack ks = kn / stiffness_ratio;
+    const Pack ks = kn / p.stiffness_ratio;
     const Pack slope_a = -bend.y * radius, slope_c = bend.x * radius;
     const Pack r2 = radius * radius, r3 = r2 * radius;
     const Pack twist = twist_angle * radius;
+
+    // Joints with unbonded elements: which elements (broken[e], lanes of joints whose element e is no
+    // longer bonded), and the slope b = |(a, c)| of the gap field, whose reach b·r_out over a ring decides
+    // whether the ring lies wholly open or wholly closed (gap_hinge's test, on the same values).
+    bool any_broken = false;
+    for (int l = 0; l < L; ++l) any_broken = any_broken || t.bonded_elements[joint[l < count ? l : 0]] != elements;
+    Mask broken[kIntactMaxElements];
+    Mask none_bonded{};
+    Pack initial_gap{}, slope{};
+    if (any_broken) {
+        for (int l = 0; l < L; ++l) {
+            const std::size_t k = joint[l < count ? l : 0];
+            const ElementState* states = t.element_state.data() + t.element(k, 0);
+            for (int e = 0; e < elements; ++e) broken[e][l] = states[e] != ElementState::Bonded ? -1 : 0;
+            none_bonded[l] = t.bonded_elements[k] == 0 ? -1 : 0;
+            initial_gap[l] = t.initial_gap_m[k];
+        }
+        slope = sqrt(slope_a * slope_a + slope_c * slope_c);
+    }
 
     // Elements, summed in element order as in flat_joint_step.
     Pack2 shear_new[kIntactMaxElements];
     Pack normal_new[kIntactMaxElements];
     Pack2 shear_sum{};
-    Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{};
+    Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{}, slip{};
     for (int e = 0; e < elements; ++e) {
         const FlatJointElement& u = unit[e];
         const Pack area = u.area_m2 * r2;
         const Pack cx = u.centroid_x_m * radius, cy = u.centroid_y_m * radius;
         const Pack ksa = ks * area;
-        const Pack2 shear{shear_old[e].x - (shear_step.x - u.centroid_y_m * twist) * ksa,
-                          shear_old[e].y - (shear_step.y + u.centroid_x_m * twist) * ksa};
+        Pack2 shear{shear_old[e].x - (shear_step.x - u.centroid_y_m * twist) * ksa,
+                    shear_old[e].y - (shear_step.y + u.centroid_x_m * twist) * ksa};
         // full_gap_integral on the unit layout, then scaled.
         const Pack gap_area = u.area_m2 * (gap + slope_a * u.centroid_x_m + slope_c * u.centroid_y_m);
         const Pack gap_mx = gap * u.area_m2 * u.centroid_x_m + slope_a * u.i_xx_m4 + slope_c * u.i_xy_m4;
         const Pack gap_my = gap * u.area_m2 * u.centroid_y_m + slope_a * u.i_xy_m4 + slope_c * u.i_yy_m4;
-        const Pack nf = kn * gap_area * r2;
-        const Pack mx = kn * gap_mx * r3;
-        const Pack my = kn * gap_my * r3;
+        Pack nf = kn * gap_area * r2;
+        Pack mx = kn * gap_mx * r3;
+        Pack my = kn * gap_my * r3;
         // Tension: σ = N/A > σ_c; shear: τ = |S|/A > c − σ·tan φ. Checked on N and A; an element within the
         // margin of either goes to the reference, which decides.
         const Pack tensile_limit = sigma_c * area;
         const Pack shear_limit = cohesion * area - nf * tan_phi;
         const Pack shear2 = shear.x * shear.x + shear.y * shear.y;
-        bad |= nf > tensile_limit - kStrengthMargin * tensile_limit;
-        bad |= shear_limit <= kStrengthMargin * cohesion * area;
-        bad |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
+        Mask weak = nf > tensile_limit - kStrengthMargin * tensile_limit;
+        weak |= shear_limit <= kStrengthMargin * cohesion * area;
+        weak |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
+        if (any_broken && any(broken[e])) {
+            // An unbonded element (flat_joint_step): compression only, over its closed part — nothing where
+            // the ring lies open, the whole element (the integral above) where it lies closed — then
+            // Coulomb slip. A ring the zero line crosses goes to the reference.
+            const Mask off = broken[e];
+            weak &= ~off;
+            const Pack reach = slope * u.r_out_m;
+            const Mask open = gap >= reach, shut = gap <= -reach;
+            bad |= off & ~(open | shut);
+            const Pack zero{};
+            const Mask empty = off & open;
+            nf = empty ? kn * zero * r2 : nf;
+            mx = empty ? kn * zero * r3 : mx;
+            my = empty ? kn * zero * r3 : my;
+            const Pack pull = -nf;
+            const Pack limit = p.friction * (pull < 0.0 ? zero : pull);  // μ·max(−N, 0)
+            const Pack magnitude = sqrt(shear.x * shear.x + shear.y * shear.y);
+            const Mask slides = off & (magnitude > limit);
+            slip = slides ? slip + limit * (magnitude - limit) / ksa : slip;
+            const Pack scale = limit / magnitude;
+            const Mask some = magnitude > 0.0;
+            shear = {slides ? (some ? shear.x * scale : zero) : shear.x, slides ? (some ? shear.y * scale : zero) : shear.y};
+        }
+        bad |= weak;
         shear_new[e] = shear;
         normal_new[e] = nf;
         shear_sum.x += shear.x;
@@ -159,7 +205,11 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     const Pack3 force = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
     const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
     const Pack3 moment2 = m_xc + cross(arm_j, force);
-    const Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
+    Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
+    if (any_broken) {
+        const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
+        remove |= none_bonded & (gap - initial_gap > deletion_gap);
+    }
 
     // Scatter the lanes that stayed intact; hand back the others untouched.
     if constexpr (E > 0) {
@@ -180,7 +230,10 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
             store_fields<E>(&t.element_normal_n[t.element(k0, 0)], normal_new);
             store_vec3(&t.force[k0], force);
             store_vec3(&t.moment2[k0], moment2);
-            for (int l = 0; l < L; ++l) delete_joint[l] = static_cast<std::uint8_t>(remove[l] & 1);  // lanes are 0 or −1
+            for (int l = 0; l < L; ++l) {
+                delete_joint[l] = static_cast<std::uint8_t>(remove[l] & 1);  // lanes are 0 or −1
+                slip_work[l] = slip[l];
+            }
             return 0;
         }
     }
@@ -205,6 +258,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         t.force[k] = lane(force, l);
         t.moment2[k] = lane(moment2, l);
         delete_joint[l] = remove[l] != 0;
+        slip_work[l] = slip[l];
     }
     return handed_back;
 }
@@ -213,14 +267,14 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
 // every other layout the run-time one.
 // The engine's group of up to kJointLanes joints goes through in vectors of L.
 std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b, double dt,
-                           double stiffness_ratio, std::uint8_t* delete_joint) {
+                           const FlatJointParams& p, std::uint8_t* delete_joint, double* slip_work) {
     std::uint32_t handed_back = 0;
     for (int g = 0; g < count; g += L) {
         const int n = count - g < L ? count - g : L;
         const std::uint32_t back =
             t.elements_per_joint == 3
-                ? intact_body<3>(t, joint + g, n, b, dt, stiffness_ratio, delete_joint + g)
-                : intact_body<0>(t, joint + g, n, b, dt, stiffness_ratio, delete_joint + g);
+                ? intact_body<3>(t, joint + g, n, b, dt, p, delete_joint + g, slip_work + g)
+                : intact_body<0>(t, joint + g, n, b, dt, p, delete_joint + g, slip_work + g);
         handed_back |= back << g;
     }
     return handed_back;

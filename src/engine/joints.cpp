@@ -110,17 +110,36 @@ void Simulation::compute_joint_forces(double dt) {
     const int threads = thread_count();
     thread_cracks_.resize(static_cast<std::size_t>(threads));
     for (auto& v : thread_cracks_) v.clear();
+    thread_slip_terms_.resize(static_cast<std::size_t>(threads));
     double slip = 0.0;
     std::vector<double>& slip_parts = joint_slip_parts_;
     slip_parts.assign((m + kReductionBlock - 1) / kReductionBlock, 0.0);
     std::vector<std::uint64_t>& intact_parts = joint_intact_parts_;
     intact_parts.assign(slip_parts.size(), 0);
+    std::vector<std::uint64_t>& unbonded_parts = joint_unbonded_parts_;
+    unbonded_parts.assign(slip_parts.size(), 0);
     const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data(), ball_records_.data()};
     const int elements = joints_.elements_per_joint;
     const bool intact_kernel = !settings_.reference_joint_kernel && elements <= kIntactMaxElements;
+    // A joint with unbonded elements goes to the kernel when its interface lay wholly open or wholly closed
+    // last step (|g_s| ≥ |(a, c)|·r_out on the outer ring), the kernel deciding on this step's values: a
+    // guess that only saves the kernel's attempt on joints the zero line crosses, never changing a bit.
+    double outer = 0.0;
+    for (const FlatJointElement& u : joints_.unit_elements) outer = std::max(outer, u.r_out_m);
+    const double outer2 = outer * outer;
+    auto whole_sides = [&](std::size_t k) {
+        const double radius = joints_.radius_m[k], g = joints_.surface_gap_m[k];
+        const double a = -joints_.bend_rad[k].y * radius, c = joints_.bend_rad[k].x * radius;
+        return g * g >= (a * a + c * c) * outer2;
+    };
 #pragma omp parallel num_threads(threads) if (m >= kParallelMin)
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
+        std::vector<std::pair<std::uint32_t, double>>& slip_terms = thread_slip_terms_[static_cast<std::size_t>(omp_get_thread_num())];
+        // A joint's slip energy for its block's sum; zeros are left out (they change no sum that starts at +0).
+        auto add_slip = [&](std::size_t k, double s) {
+            if (s != 0.0) slip_terms.emplace_back(static_cast<std::uint32_t>(k), s);
+        };
         // The reference path of one joint: kinematics, flat_joint_step, moments about the ball centres.
         // The two balls come from their packed records (the values of the ball arrays, copied this step):
         // one or two cache lines a ball instead of four arrays.
@@ -158,23 +177,28 @@ void Simulation::compute_joint_forces(double dt) {
         // schedule changes no bits.
 #pragma omp for schedule(dynamic, 1)
         for (std::size_t block = 0; block < slip_parts.size(); ++block) {
-            double block_slip = 0.0;
+            slip_terms.clear();
             const std::size_t end = std::min(m, (block + 1) * kReductionBlock);
-            // Intact joints go through the SIMD kernel kJointLanes at a time; the joints it hands back and
-            // all others take the reference path. Each joint's result is its own, so the grouping (fixed
-            // by the block, not by the thread count) changes no bits.
+            // Joints go through the SIMD kernel kJointLanes at a time; the joints it hands back and the
+            // others take the reference path. Each joint's result is its own, and the slip energies are
+            // summed in joint order, so the grouping (fixed by the block, not by the thread count) changes
+            // no bits.
             std::uint32_t lanes[kJointLanes];
             std::uint8_t remove[kJointLanes];
+            double lane_slip[kJointLanes];
             int queued = 0;
             auto flush = [&] {
                 const std::uint32_t back =
-                    flat_joint_intact_steps(joints_, lanes, queued, view, dt, joint_params_.stiffness_ratio, remove);
+                    flat_joint_intact_steps(joints_, lanes, queued, view, dt, joint_params_, remove, lane_slip);
                 for (int l = 0; l < queued; ++l) {
+                    const std::uint32_t k = lanes[l];
                     if (back & (1u << l)) {
-                        block_slip += reference_step(lanes[l]);
+                        add_slip(k, reference_step(k));
                     } else {
-                        joint_delete_[lanes[l]] = remove[l];
+                        joint_delete_[k] = remove[l];
+                        add_slip(k, lane_slip[l]);
                         ++intact_parts[block];
+                        if (joints_.bonded_elements[k] != elements) ++unbonded_parts[block];
                     }
                 }
                 queued = 0;
@@ -188,19 +212,23 @@ void Simulation::compute_joint_forces(double dt) {
                     __builtin_prefetch(ahead + kBallRecord - 1);
                 }
                 if (!joints_.active[k]) continue;
-                if (intact_kernel && joints_.type[k] == JointType::Bonded && joints_.bonded_elements[k] == elements) {
+                if (intact_kernel && (joints_.bonded_elements[k] == elements || whole_sides(k))) {
                     lanes[queued++] = static_cast<std::uint32_t>(k);
                     if (queued == kJointLanes) flush();
                     continue;
                 }
-                block_slip += reference_step(k);
+                add_slip(k, reference_step(k));
             }
             if (queued > 0) flush();
+            std::sort(slip_terms.begin(), slip_terms.end());
+            double block_slip = 0.0;
+            for (const auto& term : slip_terms) block_slip += term.second;
             slip_parts[block] = block_slip;
         }
     }
     for (double s_part : slip_parts) slip += s_part;
     for (std::uint64_t n_part : intact_parts) intact_joint_steps_ += n_part;
+    for (std::uint64_t n_part : unbonded_parts) unbonded_kernel_joint_steps_ += n_part;
     joint_counts_.slip_work_j += slip;
     // Merge the events in (joint, element) order: the same log for any thread count.
     for (const auto& v : thread_cracks_) step_cracks_.insert(step_cracks_.end(), v.begin(), v.end());

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Simulation: the DEM step — neighbour search, contact forces, gather, walls, integration.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "contact/flat_joint.hpp"
@@ -96,8 +97,10 @@ public:
     JointTable& joints() { return joints_; }
     const FlatJointParams& flat_joint_params() const { return joint_params_; }
     const JointCounts& joint_counts() const { return joint_counts_; }
-    /// Joint-steps taken by the intact-joint SIMD kernel so far (the rest took flat_joint_step).
+    /// Joint-steps taken by the SIMD joint kernel so far (the rest took flat_joint_step), and those of them
+    /// of joints with unbonded elements.
     std::uint64_t intact_joint_steps() const { return intact_joint_steps_; }
+    std::uint64_t unbonded_kernel_joint_steps() const { return unbonded_kernel_joint_steps_; }
     /// The element breaks of the last step, in (joint, element) order.
     const std::vector<CrackEvent>& step_cracks() const { return step_cracks_; }
     /// Elastic energy stored in the joints [J] (exact for bonded elements; for partly closed unbonded
@@ -152,8 +155,10 @@ private:
     std::vector<CrackEvent> step_cracks_;
     std::vector<std::vector<CrackEvent>> thread_cracks_;
     std::vector<std::uint8_t> joint_delete_;
-    std::vector<std::uint64_t> joint_intact_parts_;
-    std::uint64_t intact_joint_steps_ = 0;
+    std::vector<std::uint64_t> joint_intact_parts_, joint_unbonded_parts_;
+    std::uint64_t intact_joint_steps_ = 0, unbonded_kernel_joint_steps_ = 0;
+    /// Per thread: the nonzero slip energies of one block's joints, summed in joint order.
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> thread_slip_terms_;
     std::vector<double> joint_slip_parts_;        ///< per-block slip work of the last step
     std::vector<double> ball_records_;        ///< kBallRecord doubles a ball, packed at the start of each step
     std::vector<Vec3> reference_positions_;   ///< ball positions at the last rebuild

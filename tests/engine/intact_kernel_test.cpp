@@ -17,27 +17,32 @@ struct SqueezeResult {
     std::vector<Vec3> position, spin, joint_force, joint_moment2;
     std::vector<CrackEvent> cracks;
     std::uint64_t intact_steps = 0;
+    std::uint64_t unbonded_kernel_steps = 0;  ///< kernel steps of joints with unbonded elements
     std::size_t deleted = 0;
     double slip = 0;
 };
 
-/// A bonded packing of the paper's balls with random velocities and spins, squeezed by the box's top wall.
-SqueezeResult squeeze(bool reference, int rings, int sectors, int steps) {
+/// A bonded packing of the paper's balls with random velocities and spins, squeezed by the box's top wall;
+/// or, with expansion_per_s > 0, flung apart from its centre at that strain rate, without walls or damping.
+SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double expansion_per_s = 0.0) {
     double side = 0.0;
     const std::vector<BallSpec> packing = dense_packing(600, 1.0e-3, 1.6e-3, 0.37, 5, side);
     SimulationSettings s;
-    s.damping = 0.2;
+    s.damping = expansion_per_s > 0.0 ? 0.0 : 0.2;
     s.reference_joint_kernel = reference;
     Simulation sim(s);
     Rng rng(11);
     for (BallSpec b : packing) {
         b.velocity_m_per_s = {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
         b.spin_rad_per_s = {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)};
+        b.velocity_m_per_s = b.velocity_m_per_s + (b.position_m - Vec3{0.5 * side, 0.5 * side, 0.5 * side}) * expansion_per_s;
         sim.balls().add(b);
     }
-    std::vector<Wall> walls = box_walls({}, {side, side, side});
-    walls[5].velocity_m_per_s = {0, 0, -0.5};
-    for (const Wall& w : walls) sim.add_wall(w);
+    if (expansion_per_s == 0.0) {
+        std::vector<Wall> walls = box_walls({}, {side, side, side});
+        walls[5].velocity_m_per_s = {0, 0, -0.5};
+        for (const Wall& w : walls) sim.add_wall(w);
+    }
     FlatJointParams p = test::breakable_flat_joint();
     p.rings = rings;
     p.sectors = sectors;
@@ -56,6 +61,7 @@ SqueezeResult squeeze(bool reference, int rings, int sectors, int steps) {
     r.joint_force = sim.joints().force;
     r.joint_moment2 = sim.joints().moment2;
     r.intact_steps = sim.intact_joint_steps();
+    r.unbonded_kernel_steps = sim.unbonded_kernel_joint_steps();
     r.deleted = sim.joint_counts().deleted;
     r.slip = sim.joint_counts().slip_work_j;
     return r;
@@ -87,10 +93,23 @@ TEST(IntactKernel, GivesTheReferenceBitsWhileJointsBreak) {
     EXPECT_EQ(ref.intact_steps, 0u);
     // The kernel must have done most of the work, and the squeeze must have broken joints both ways.
     EXPECT_GT(fast.intact_steps, 3000u * 1000u);
+    // Gapped and slit joints, and broken ones lying wholly open or closed, went through the kernel too.
+    EXPECT_GT(fast.unbonded_kernel_steps, 3000u * 100u);
     std::size_t tension = 0, shear = 0;
     for (const CrackEvent& e : ref.cracks) (e.mode == CrackMode::Tension ? tension : shear)++;
     ASSERT_GT(tension, 10u);
     ASSERT_GT(shear, 10u);
+    expect_same(fast, ref);
+}
+
+// Flung apart, the joints break in tension, open and are deleted by the gap rule, most of them while the
+// kernel steps them (every element unbonded, the interface wholly open).
+TEST(IntactKernel, GivesTheReferenceBitsWhileBrokenJointsOpenAndAreDeleted) {
+    set_thread_count(1);
+    const SqueezeResult ref = squeeze(true, 1, 3, 2000, 200.0);
+    const SqueezeResult fast = squeeze(false, 1, 3, 2000, 200.0);
+    ASSERT_GT(ref.deleted, 100u);
+    EXPECT_GT(fast.unbonded_kernel_steps, 2000u * 100u);
     expect_same(fast, ref);
 }
 
