@@ -165,16 +165,18 @@ inline constexpr int kIntactMaxElements = 16;
 
 /// The fast path of the joint step (at most kIntactMaxElements elements), for joints whose bonded elements
 /// stay bonded this step and whose unbonded elements lie wholly open or wholly closed (the gap's zero line
-/// crosses none of them): for joints[0..count) (count ≤ kJointLanes) at once, the engine's joint kinematics
+/// crosses none of them); `unbonded` false promises that every element of these joints is bonded (the
+/// intact instance, which compiles none of the rest). For joints[0..count) (count ≤ kJointLanes) at once, the engine's joint kinematics
 /// (dt [s]), the frame rotation, the element forces with Coulomb slip, and the force and moments on both
 /// balls about their centres (force, and moment2 about ball2's centre: no conversion left to the caller).
 /// Each joint gets exactly the bits flat_joint_step and the engine's reference path give it. A joint the
 /// reference would treat otherwise — an element within 1e-9 of a strength, an unbonded element the zero
 /// line crosses, a spin over 1e-3 rad in the step, coincident balls — is not written and comes back as bit
-/// l of the result, for flat_joint_step. For the others, delete_joint[l] is set by the deletion rules and
-/// slip_work[l] is the slip energy of the step [J]. Never allocates, throws or logs.
+/// l of the result, for flat_joint_step. For the others, delete_joint[l] is set by the deletion rules and,
+/// when `unbonded`, slip_work[l] is the slip energy of the step [J] (intact joints do not slip; slip_work
+/// may then be null). Never allocates, throws or logs.
 std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
-                                      double dt, const FlatJointParams& p, std::uint8_t* delete_joint,
+                                      double dt, const FlatJointParams& p, bool unbonded, std::uint8_t* delete_joint,
                                       double* slip_work);
 
 /// The moments k_n∫g·x dA and k_n∫g·y dA [N·m] of element e of joint k about the interface centre, on

@@ -16,7 +16,7 @@ namespace crushlab {
 namespace {
 
 using IntactKernel = std::uint32_t (*)(JointTable&, const std::uint32_t*, int, const JointBallView&, double,
-                                       const FlatJointParams&, std::uint8_t*, double*);
+                                       const FlatJointParams&, bool, std::uint8_t*, double*);
 
 IntactKernel kernel_for(KernelIsa isa) {
     switch (isa) {
@@ -31,8 +31,10 @@ IntactKernel kernel_for(KernelIsa isa) {
 }  // namespace
 
 std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints, int count, const JointBallView& balls,
-                                      double dt, const FlatJointParams& p, std::uint8_t* delete_joint, double* slip_work) {
-    return kernel_for(simd_kernel_isa())(t, joints, std::clamp(count, 1, kJointLanes), balls, dt, p, delete_joint, slip_work);
+                                      double dt, const FlatJointParams& p, bool unbonded, std::uint8_t* delete_joint,
+                                      double* slip_work) {
+    return kernel_for(simd_kernel_isa())(t, joints, std::clamp(count, 1, kJointLanes), balls, dt, p, unbonded, delete_joint,
+                                         slip_work);
 }
 
 }  // namespace crushlab

@@ -19,8 +19,9 @@ static_assert(kJointLanes % L == 0, "the engine's groups split into whole vector
 constexpr double kStrengthMargin = 1e-9;
 
 // The kernel for E elements per joint (E = 0: the table's count, known at run time only). With E known,
-// the element arrays of consecutive joints move as whole vectors too.
-template <int E>
+// the element arrays of consecutive joints move as whole vectors too. U: the joints may have unbonded
+// elements (without it, every element is bonded and none of their handling is compiled in).
+template <int E, bool U>
 CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b,
                                         double dt, const FlatJointParams& p, std::uint8_t* delete_joint,
                                         double* slip_work) {
@@ -125,7 +126,8 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     // longer bonded), and the slope b = |(a, c)| of the gap field, whose reach b·r_out over a ring decides
     // whether the ring lies wholly open or wholly closed (gap_hinge's test, on the same values).
     bool any_broken = false;
-    for (int l = 0; l < L; ++l) any_broken = any_broken || t.bonded_elements[joint[l < count ? l : 0]] != elements;
+    if constexpr (U)
+        for (int l = 0; l < L; ++l) any_broken = any_broken || t.bonded_elements[joint[l < count ? l : 0]] != elements;
     Mask broken[kIntactMaxElements];
     Mask none_bonded{};
     Pack initial_gap{}, slope{};
@@ -167,7 +169,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         Mask weak = nf > tensile_limit - kStrengthMargin * tensile_limit;
         weak |= shear_limit <= kStrengthMargin * cohesion * area;
         weak |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
-        if (any_broken && any(broken[e])) {
+        if (U && any_broken && any(broken[e])) {
             // An unbonded element (flat_joint_step): compression only, over its closed part — nothing where
             // the ring lies open, the whole element (the integral above) where it lies closed — then
             // Coulomb slip. A ring the zero line crosses goes to the reference.
@@ -206,7 +208,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
     const Pack3 moment2 = m_xc + cross(arm_j, force);
     Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
-    if (any_broken) {
+    if (U && any_broken) {
         const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
         remove |= none_bonded & (gap - initial_gap > deletion_gap);
     }
@@ -232,7 +234,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
             store_vec3(&t.moment2[k0], moment2);
             for (int l = 0; l < L; ++l) {
                 delete_joint[l] = static_cast<std::uint8_t>(remove[l] & 1);  // lanes are 0 or −1
-                slip_work[l] = slip[l];
+                if constexpr (U) slip_work[l] = slip[l];
             }
             return 0;
         }
@@ -258,7 +260,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         t.force[k] = lane(force, l);
         t.moment2[k] = lane(moment2, l);
         delete_joint[l] = remove[l] != 0;
-        slip_work[l] = slip[l];
+        if constexpr (U) slip_work[l] = slip[l];
     }
     return handed_back;
 }
@@ -267,14 +269,18 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
 // every other layout the run-time one.
 // The engine's group of up to kJointLanes joints goes through in vectors of L.
 std::uint32_t intact_steps(JointTable& t, const std::uint32_t* joint, int count, const JointBallView& b, double dt,
-                           const FlatJointParams& p, std::uint8_t* delete_joint, double* slip_work) {
+                           const FlatJointParams& p, bool unbonded, std::uint8_t* delete_joint, double* slip_work) {
     std::uint32_t handed_back = 0;
     for (int g = 0; g < count; g += L) {
         const int n = count - g < L ? count - g : L;
-        const std::uint32_t back =
-            t.elements_per_joint == 3
-                ? intact_body<3>(t, joint + g, n, b, dt, p, delete_joint + g, slip_work + g)
-                : intact_body<0>(t, joint + g, n, b, dt, p, delete_joint + g, slip_work + g);
+        double* slip = unbonded ? slip_work + g : nullptr;
+        std::uint32_t back;
+        if (t.elements_per_joint == 3)
+            back = unbonded ? intact_body<3, true>(t, joint + g, n, b, dt, p, delete_joint + g, slip)
+                            : intact_body<3, false>(t, joint + g, n, b, dt, p, delete_joint + g, slip);
+        else
+            back = unbonded ? intact_body<0, true>(t, joint + g, n, b, dt, p, delete_joint + g, slip)
+                            : intact_body<0, false>(t, joint + g, n, b, dt, p, delete_joint + g, slip);
         handed_back |= back << g;
     }
     return handed_back;

@@ -179,29 +179,34 @@ void Simulation::compute_joint_forces(double dt) {
         for (std::size_t block = 0; block < slip_parts.size(); ++block) {
             slip_terms.clear();
             const std::size_t end = std::min(m, (block + 1) * kReductionBlock);
-            // Joints go through the SIMD kernel kJointLanes at a time; the joints it hands back and the
-            // others take the reference path. Each joint's result is its own, and the slip energies are
+            // Joints go through the SIMD kernel kJointLanes at a time, in two queues: intact joints (the
+            // kernel's instance without unbonded elements) and the others it takes. The joints it hands back
+            // and the rest take the reference path. Each joint's result is its own, and the slip energies are
             // summed in joint order, so the grouping (fixed by the block, not by the thread count) changes
             // no bits.
-            std::uint32_t lanes[kJointLanes];
+            struct Queue {
+                std::uint32_t lanes[kJointLanes];
+                int queued = 0;
+            } intact, unbonded;
             std::uint8_t remove[kJointLanes];
             double lane_slip[kJointLanes];
-            int queued = 0;
-            auto flush = [&] {
-                const std::uint32_t back =
-                    flat_joint_intact_steps(joints_, lanes, queued, view, dt, joint_params_, remove, lane_slip);
-                for (int l = 0; l < queued; ++l) {
-                    const std::uint32_t k = lanes[l];
+            auto flush = [&](Queue& q, bool with_unbonded) {
+                const std::uint32_t back = flat_joint_intact_steps(joints_, q.lanes, q.queued, view, dt, joint_params_,
+                                                                   with_unbonded, remove, lane_slip);
+                for (int l = 0; l < q.queued; ++l) {
+                    const std::uint32_t k = q.lanes[l];
                     if (back & (1u << l)) {
                         add_slip(k, reference_step(k));
-                    } else {
-                        joint_delete_[k] = remove[l];
+                        continue;
+                    }
+                    joint_delete_[k] = remove[l];
+                    ++intact_parts[block];
+                    if (with_unbonded) {
                         add_slip(k, lane_slip[l]);
-                        ++intact_parts[block];
-                        if (joints_.bonded_elements[k] != elements) ++unbonded_parts[block];
+                        ++unbonded_parts[block];
                     }
                 }
-                queued = 0;
+                q.queued = 0;
             };
             const double* records = ball_records_.data();
             for (std::size_t k = block * kReductionBlock; k < end; ++k) {
@@ -212,14 +217,19 @@ void Simulation::compute_joint_forces(double dt) {
                     __builtin_prefetch(ahead + kBallRecord - 1);
                 }
                 if (!joints_.active[k]) continue;
-                if (intact_kernel && (joints_.bonded_elements[k] == elements || whole_sides(k))) {
-                    lanes[queued++] = static_cast<std::uint32_t>(k);
-                    if (queued == kJointLanes) flush();
-                    continue;
+                if (intact_kernel) {
+                    const bool whole = joints_.bonded_elements[k] == elements;
+                    if (whole || whole_sides(k)) {
+                        Queue& q = whole ? intact : unbonded;
+                        q.lanes[q.queued++] = static_cast<std::uint32_t>(k);
+                        if (q.queued == kJointLanes) flush(q, !whole);
+                        continue;
+                    }
                 }
                 add_slip(k, reference_step(k));
             }
-            if (queued > 0) flush();
+            if (intact.queued > 0) flush(intact, false);
+            if (unbonded.queued > 0) flush(unbonded, true);
             std::sort(slip_terms.begin(), slip_terms.end());
             double block_slip = 0.0;
             for (const auto& term : slip_terms) block_slip += term.second;
