@@ -164,14 +164,14 @@ inline constexpr int kJointLanes = 8;
 inline constexpr int kIntactMaxElements = 16;
 
 /// The fast path of the joint step (at most kIntactMaxElements elements), for joints whose bonded elements
-/// stay bonded this step and whose unbonded elements lie wholly open or wholly closed (the gap's zero line
-/// crosses none of them); `unbonded` false promises that every element of these joints is bonded (the
-/// intact instance, which compiles none of the rest). For joints[0..count) (count ≤ kJointLanes) at once, the engine's joint kinematics
+/// stay bonded this step; `unbonded` false promises that every element of these joints is bonded (the
+/// intact instance, which compiles none of the unbonded handling). For joints[0..count) (count ≤
+/// kJointLanes) at once, the engine's joint kinematics
 /// (dt [s]), the frame rotation, the element forces with Coulomb slip, and the force and moments on both
 /// balls about their centres (force, and moment2 about ball2's centre: no conversion left to the caller).
 /// Each joint gets exactly the bits flat_joint_step and the engine's reference path give it. A joint the
-/// reference would treat otherwise — an element within 1e-9 of a strength, an unbonded element the zero
-/// line crosses, a spin over 1e-3 rad in the step, coincident balls — is not written and comes back as bit
+/// reference would treat otherwise — an element within 1e-9 of a strength, a spin over 1e-3 rad in the
+/// step, coincident balls, a non-finite gap field — is not written and comes back as bit
 /// l of the result, for flat_joint_step. For the others, delete_joint[l] is set by the deletion rules and,
 /// when `unbonded`, slip_work[l] is the slip energy of the step [J] (intact joints do not slip; slip_work
 /// may then be null). Never allocates, throws or logs.

@@ -178,7 +178,8 @@ GapHinge gap_hinge(double g_s, double a, double c, double r_in, double r_out) no
     h.q_out = q_out, h.q_in = q_in;
     const double th_out = std::atan2(q_out, -d);
     double th_in = 0.5 * pi;  // r_in = 0, d = 0: closed for |θ| > π/2
-    if (r_in > 0.0 || d != 0.0) th_in = std::atan2(q_in, -d);
+    if (r_in > 0.0) th_in = std::atan2(q_in, -d);
+    else if (d != 0.0) th_in = d < 0.0 ? 0.0 : pi;  // atan2(+0, −d): the innermost ring has q_in = +0
     h.t1 = std::min(th_in, th_out), h.t2 = std::max(th_in, th_out);
 
     // The split angles ±t1, ±t2 with their sines and cosines, which need no trigonometric call: ±θ_r has the

@@ -6,12 +6,12 @@
 // Every arithmetic expression below is the one of the reference path (Simulation::compute_joint_forces's
 // kinematics, ContactFrameRotation, flat_joint_step and the moment transfer to the ball centres), in the
 // same order, and the build compiles without floating-point contraction; so each lane gives the
-// reference's bits, whatever the vector width. What is left out is only what these joints never need: the
-// exact integral over the closed part of an element the gap's zero line crosses (such a joint is handed
-// back; an unbonded element here lies wholly open, where it carries nothing, or wholly closed, where its
-// closed part is the whole element), the event log, the divisions of the strength checks (done on N and A
-// instead of σ = N/A, with a margin that hands the joint back to the reference path whenever the two could
-// disagree), and the large-rotation branch of the frame rotation.
+// reference's bits, whatever the vector width. An unbonded element whose ring the gap's zero line crosses
+// takes the reference's own closed_gap_integral, lane by lane. What is left out is only what these joints
+// never need: breaks and the event log (a bonded element near a strength hands its joint back), the
+// divisions of the strength checks (done on N and A instead of σ = N/A, with a margin that hands the joint
+// back to the reference path whenever the two could disagree), and the large-rotation branch of the frame
+// rotation.
 
 static_assert(kJointLanes % L == 0, "the engine's groups split into whole vectors");
 
@@ -141,6 +141,13 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         }
         slope = sqrt(slope_a * slope_a + slope_c * slope_c);
     }
+    // Per lane, the hinge of the ring of the elements now in hand (as flat_joint_step keeps it); left
+    // unconstructed until a lane needs one.
+    union HingeSlot {
+        HingeSlot() {}
+        GapHinge h;
+    } hinge[L];
+    bool hinge_set[L] = {};
 
     // Elements, summed in element order as in flat_joint_step.
     Pack2 shear_new[kIntactMaxElements];
@@ -171,18 +178,34 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         weak |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
         if (U && any_broken && any(broken[e])) {
             // An unbonded element (flat_joint_step): compression only, over its closed part — nothing where
-            // the ring lies open, the whole element (the integral above) where it lies closed — then
-            // Coulomb slip. A ring the zero line crosses goes to the reference.
+            // the ring lies open, the whole element (the integral above) where it lies closed, and where
+            // the zero line crosses the ring the reference's own closed_gap_integral, lane by lane, with
+            // the ring's hinge computed once — then Coulomb slip.
             const Mask off = broken[e];
             weak &= ~off;
             const Pack reach = slope * u.r_out_m;
             const Mask open = gap >= reach, shut = gap <= -reach;
-            bad |= off & ~(open | shut);
             const Pack zero{};
             const Mask empty = off & open;
             nf = empty ? kn * zero * r2 : nf;
             mx = empty ? kn * zero * r3 : mx;
             my = empty ? kn * zero * r3 : my;
+            const Mask crossing = off & ~(open | shut);
+            if (any(crossing)) {
+                for (int l = 0; l < L; ++l) {
+                    if (!crossing[l]) continue;
+                    GapHinge& h = hinge[l].h;
+                    if (!hinge_set[l] || h.r_in != u.r_in_m || h.r_out != u.r_out_m) {
+                        h = gap_hinge(gap[l], slope_a[l], slope_c[l], u.r_in_m, u.r_out_m);
+                        hinge_set[l] = true;
+                    }
+                    if (h.side == GapHinge::Side::Invalid) bad[l] = -1;  // NaN: the reference's
+                    const ClosedGapIntegral closed = closed_gap_integral(h, u);
+                    nf[l] = kn[l] * closed.gap_area_m3 * r2[l];
+                    mx[l] = kn[l] * closed.gap_moment_x_m4 * r3[l];
+                    my[l] = kn[l] * closed.gap_moment_y_m4 * r3[l];
+                }
+            }
             const Pack pull = -nf;
             const Pack limit = p.friction * (pull < 0.0 ? zero : pull);  // μ·max(−N, 0)
             const Pack magnitude = sqrt(shear.x * shear.x + shear.y * shear.y);

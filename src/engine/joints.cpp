@@ -121,17 +121,6 @@ void Simulation::compute_joint_forces(double dt) {
     const JointBallView view{b.position.data(), b.velocity.data(), b.spin.data(), b.radius.data(), ball_records_.data()};
     const int elements = joints_.elements_per_joint;
     const bool intact_kernel = !settings_.reference_joint_kernel && elements <= kIntactMaxElements;
-    // A joint with unbonded elements goes to the kernel when its interface lay wholly open or wholly closed
-    // last step (|g_s| ≥ |(a, c)|·r_out on the outer ring), the kernel deciding on this step's values: a
-    // guess that only saves the kernel's attempt on joints the zero line crosses, never changing a bit.
-    double outer = 0.0;
-    for (const FlatJointElement& u : joints_.unit_elements) outer = std::max(outer, u.r_out_m);
-    const double outer2 = outer * outer;
-    auto whole_sides = [&](std::size_t k) {
-        const double radius = joints_.radius_m[k], g = joints_.surface_gap_m[k];
-        const double a = -joints_.bend_rad[k].y * radius, c = joints_.bend_rad[k].x * radius;
-        return g * g >= (a * a + c * c) * outer2;
-    };
 #pragma omp parallel num_threads(threads) if (m >= kParallelMin)
     {
         std::vector<CrackEvent>& events = thread_cracks_[static_cast<std::size_t>(omp_get_thread_num())];
@@ -219,12 +208,10 @@ void Simulation::compute_joint_forces(double dt) {
                 if (!joints_.active[k]) continue;
                 if (intact_kernel) {
                     const bool whole = joints_.bonded_elements[k] == elements;
-                    if (whole || whole_sides(k)) {
-                        Queue& q = whole ? intact : unbonded;
-                        q.lanes[q.queued++] = static_cast<std::uint32_t>(k);
-                        if (q.queued == kJointLanes) flush(q, !whole);
-                        continue;
-                    }
+                    Queue& q = whole ? intact : unbonded;
+                    q.lanes[q.queued++] = static_cast<std::uint32_t>(k);
+                    if (q.queued == kJointLanes) flush(q, !whole);
+                    continue;
                 }
                 add_slip(k, reference_step(k));
             }
