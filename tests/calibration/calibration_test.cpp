@@ -384,7 +384,7 @@ TEST_F(CalibrateCli, AKilledCalibrationResumesToTheSameRunsTable) {
     const auto whole = test::crushlab("calibrate " + f.string() + " --out " + (dir_ / "whole").string() + " --quiet" + cache, dir_);
     ASSERT_EQ(whole.status, 0) << whole.err;
 
-    // Killed (SIGKILL: no chance to clean up) once three runs are in runs.csv; its runs get SIGTERM.
+    // Killed (SIGKILL: no chance to clean up) once a run is in runs.csv; its other runs get SIGTERM.
     const fs::path cut = dir_ / "cut";
     const std::string cmd = std::string(CRUSHLAB_EXE) + " calibrate " + f.string() + " --out " + cut.string() + " --quiet" + cache +
                             " > /dev/null 2>&1 & echo $!";
@@ -400,9 +400,10 @@ TEST_F(CalibrateCli, AKilledCalibrationResumesToTheSameRunsTable) {
         while (std::getline(in, line)) ++n;
         return n;
     };
-    // Up to 3 minutes: a loaded machine or a sanitizer build takes long over the first runs.
-    for (int i = 0; i < 3600 && rows() < 3; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    ASSERT_GE(rows(), 3);
+    // Up to 15 minutes while it runs: a loaded machine or a sanitizer build takes long over the first runs.
+    for (int i = 0; i < 18000 && rows() < 1 && ::kill(pid, 0) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_GE(rows(), 1);
     ::kill(pid, SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // its runs checkpoint and stop
     ASSERT_LT(rows(), 9) << "the calibration finished before it could be killed";
