@@ -125,9 +125,8 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     // Joints with unbonded elements: which elements (broken[e], lanes of joints whose element e is no
     // longer bonded), and the slope b = |(a, c)| of the gap field, whose reach b·r_out over a ring decides
     // whether the ring lies wholly open or wholly closed (gap_hinge's test, on the same values).
-    bool any_broken = false;
-    if constexpr (U)
-        for (int l = 0; l < L; ++l) any_broken = any_broken || t.bonded_elements[joint[l < count ? l : 0]] != elements;
+    // The engine queues for U only joints with an unbonded element (padding lanes repeat the first).
+    constexpr bool any_broken = U;
     Mask broken[kIntactMaxElements];
     Mask none_bonded{};
     Pack initial_gap{}, slope{};
