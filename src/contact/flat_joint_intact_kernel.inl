@@ -126,11 +126,10 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     // longer bonded), and the slope b = |(a, c)| of the gap field, whose reach b·r_out over a ring decides
     // whether the ring lies wholly open or wholly closed (gap_hinge's test, on the same values).
     // The engine queues for U only joints with an unbonded element (padding lanes repeat the first).
-    constexpr bool any_broken = U;
     Mask broken[kIntactMaxElements];
     Mask none_bonded{};
     Pack initial_gap{}, slope{};
-    if (any_broken) {
+    if constexpr (U) {
         for (int l = 0; l < L; ++l) {
             const std::size_t k = joint[l < count ? l : 0];
             const ElementState* states = t.element_state.data() + t.element(k, 0);
@@ -175,7 +174,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         Mask weak = nf > tensile_limit - kStrengthMargin * tensile_limit;
         weak |= shear_limit <= kStrengthMargin * cohesion * area;
         weak |= shear2 >= shear_limit * shear_limit * (1.0 - kStrengthMargin);
-        if (U && any_broken && any(broken[e])) {
+        if (U && any(broken[e])) {
             // An unbonded element (flat_joint_step): compression only, over its closed part — nothing where
             // the ring lies open, the whole element (the integral above) where it lies closed, and where
             // the zero line crosses the ring the reference's own closed_gap_integral, lane by lane, with
@@ -230,7 +229,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     const Pack3 m_xc = t2 * moment_x - t1 * moment_y + n * moment_n;
     const Pack3 moment2 = m_xc + cross(arm_j, force);
     Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
-    if (U && any_broken) {
+    if constexpr (U) {
         const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
         remove |= none_bonded & (gap - initial_gap > deletion_gap);
     }
