@@ -20,16 +20,31 @@ double flat_joint_gap_squared_integral(double g_s, double a, double c, const Fla
     return g_s * g_s * e.area_m2 + 2.0 * g_s * (a * sx + c * sy) + a * a * ixx + 2.0 * a * c * ixy + c * c * iyy;
 }
 
-Vec2 element_moments(const JointTable& t, std::size_t k, int e) {
+namespace {
+
+// The gap integral of element e of joint k from the joint's state: over the whole element while it is
+// bonded, over its closed part after (as flat_joint_step takes them).
+ClosedGapIntegral element_gap_integral(const JointTable& t, std::size_t k, int e) {
     const double radius = t.radius_m[k];
     const double a = -t.bend_rad[k].y * radius, c = t.bend_rad[k].x * radius;  // as in flat_joint_step
     const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
     const double g_s = t.surface_gap_m[k];
-    const ClosedGapIntegral gap = t.element_state[t.element(k, e)] == ElementState::Bonded
-                                      ? full_gap_integral(g_s, a, c, u)
-                                      : closed_gap_integral(g_s, a, c, u);
+    return t.element_state[t.element(k, e)] == ElementState::Bonded ? full_gap_integral(g_s, a, c, u)
+                                                                     : closed_gap_integral(g_s, a, c, u);
+}
+
+}  // namespace
+
+Vec2 element_moments(const JointTable& t, std::size_t k, int e) {
+    const ClosedGapIntegral gap = element_gap_integral(t, k, e);
+    const double radius = t.radius_m[k];
     const double scale = t.normal_stiffness[k] * radius * radius * radius;
     return {scale * gap.gap_moment_x_m4, scale * gap.gap_moment_y_m4};
+}
+
+double element_normal_force(const JointTable& t, std::size_t k, int e) {
+    const double radius = t.radius_m[k];
+    return t.normal_stiffness[k] * element_gap_integral(t, k, e).gap_area_m3 * (radius * radius);  // flat_joint_step's order
 }
 
 Vec3 joint_axis_for(const Vec3& n) {
@@ -75,7 +90,6 @@ void JointTable::add(std::uint32_t b1, std::uint32_t b2, JointType t, double rad
     for (int e = 0; e < elements_per_joint; ++e) {
         element_state.push_back(bonded ? ElementState::Bonded : ElementState::Unbonded);
         element_shear_n.push_back({});
-        element_normal_n.push_back(0.0);
     }
     force.push_back({});
     moment2.push_back({});
@@ -119,7 +133,6 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
     const FlatJointElement* __restrict unit = t.unit_elements.data();
     ElementState* __restrict states = t.element_state.data() + first;
     Vec2* __restrict shears = t.element_shear_n.data() + first;
-    double* __restrict normals = t.element_normal_n.data() + first;
     int bonded_left = t.bonded_elements[k];
     // The gap's zero line against the current ring's circles, computed once for the ring's elements.
     GapHinge hinge;
@@ -179,7 +192,6 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
             }
         }
         shears[e] = shear;
-        normals[e] = normal_force;
         shear_sum += shear;
         normal_sum += normal_force;
         moment_x += mx;
@@ -210,10 +222,7 @@ void reassign_joint_material(JointTable& t, const FlatJointParams& from, const F
         t.cohesion_pa[k] = from.bond_cohesion_pa > 0.0 ? t.cohesion_pa[k] * cohesion : to.bond_cohesion_pa;
         t.tan_friction_angle[k] = tan_phi;
     }
-    for (std::size_t e = 0; e < t.element_normal_n.size(); ++e) {
-        t.element_normal_n[e] *= normal;
-        t.element_shear_n[e] = t.element_shear_n[e] * shear;
-    }
+    for (Vec2& s : t.element_shear_n) s = s * shear;
 }
 
 }  // namespace crushlab

@@ -79,8 +79,8 @@ struct JointTable {
 
     std::vector<ElementState> element_state;
     std::vector<Vec2> element_shear_n;         ///< shear force of each element on ball2, on (t1, t2) [N]
-    std::vector<double> element_normal_n;      ///< normal force of each element, tension-positive [N]
-    // The elements' moments k_n∫g·x dA, k_n∫g·y dA follow from the state: element_moments().
+    // The elements' normal forces and their moments k_n∫g·x dA, k_n∫g·y dA follow from the state (the gap
+    // field is total, not incremental): element_normal_force() and element_moments().
 
     // Per-step results:
     std::vector<Vec3> force;                   ///< force on ball2 [N] (ball1 gets −force)
@@ -102,8 +102,8 @@ struct JointTable {
              const Vec3& n, double sigma_c, double cohesion, double tan_phi);
 };
 
-/// Gives a table built with material `from` the material `to` (docs/calibration.md §3): k_n and the
-/// stored element forces and moments scale with E*, the shear forces with k_s = k_n/κ*, so that every
+/// Gives a table built with material `from` the material `to` (docs/calibration.md §3): k_n scales with E*
+/// (and with it the normal forces and moments, which follow from the state), the shear forces with k_s = k_n/κ*, so that every
 /// element keeps its displacement; strengths scale with their means (exactly the new mean when the
 /// spread is zero); tan φ is set. Friction is not stored per joint (it is the simulation's parameter).
 void reassign_joint_material(JointTable& t, const FlatJointParams& from, const FlatJointParams& to);
@@ -117,7 +117,7 @@ void for_each_array(Table& t, PerJoint&& per_joint, PerElement&& per_element) {
     f(t.ball1); f(t.ball2); f(t.type); f(t.active); f(t.radius_m); f(t.normal_stiffness); f(t.initial_gap_m);
     f(t.surface_gap_m); f(t.bend_rad); f(t.shear_displacement_m); f(t.axis1); f(t.normal); f(t.tensile_strength_pa);
     f(t.cohesion_pa); f(t.tan_friction_angle); f(t.bonded_elements); f(t.force); f(t.moment2);
-    g(t.element_state); g(t.element_shear_n); g(t.element_normal_n);
+    g(t.element_state); g(t.element_shear_n);
 }
 
 /// The kinematics of one joint for one step (from the engine).
@@ -182,6 +182,10 @@ std::uint32_t flat_joint_intact_steps(JointTable& t, const std::uint32_t* joints
 /// The moments k_n∫g·x dA and k_n∫g·y dA [N·m] of element e of joint k about the interface centre, on
 /// (t1, t2), from the joint's state: over the whole element while it is bonded, over its closed part after.
 Vec2 element_moments(const JointTable& t, std::size_t k, int e);
+
+/// The normal force k_n∫g dA [N] of element e of joint k, tension-positive, from the joint's state in the
+/// same way: after a step, the bits that step summed into the joint's force.
+double element_normal_force(const JointTable& t, std::size_t k, int e);
 
 /// ∫(g_s + a·x + c·y)² dA over a unit-radius element (a, c: slopes scaled by R̄); a bonded element's
 /// normal strain energy is ½·k_n·R̄²·this.

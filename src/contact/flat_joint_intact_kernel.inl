@@ -149,7 +149,6 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
 
     // Elements, summed in element order as in flat_joint_step.
     Pack2 shear_new[kIntactMaxElements];
-    Pack normal_new[kIntactMaxElements];
     Pack2 shear_sum{};
     Pack normal_sum{}, moment_x{}, moment_y{}, moment_n{}, slip{};
     for (int e = 0; e < elements; ++e) {
@@ -215,7 +214,6 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         }
         bad |= weak;
         shear_new[e] = shear;
-        normal_new[e] = nf;
         shear_sum.x += shear.x;
         shear_sum.y += shear.y;
         normal_sum += nf;
@@ -250,7 +248,6 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
                 c[2 * e + 1] = shear_new[e].y;
             }
             store_fields<2 * E>(&t.element_shear_n[t.element(k0, 0)], c);
-            store_fields<E>(&t.element_normal_n[t.element(k0, 0)], normal_new);
             store_vec3(&t.force[k0], force);
             store_vec3(&t.moment2[k0], moment2);
             for (int l = 0; l < L; ++l) {
@@ -276,7 +273,6 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
         for (int e = 0; e < elements; ++e) {
             const std::size_t slot = first + static_cast<std::size_t>(e);
             t.element_shear_n[slot] = lane(shear_new[e], l);
-            t.element_normal_n[slot] = normal_new[e][l];
         }
         t.force[k] = lane(force, l);
         t.moment2[k] = lane(moment2, l);

@@ -274,13 +274,13 @@ double Simulation::joint_energy_j() const {
             const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
             const double area = u.area_m2 * radius * radius;
             energy += 0.5 * norm2(t.element_shear_n[slot]) / (ks * area);
-            const double closed = t.element_state[slot] == ElementState::Bonded
-                                      ? u.area_m2
-                                      : closed_gap_integral(t.surface_gap_m[k], a, c, u).closed_area_m2;
+            const bool bonded = t.element_state[slot] == ElementState::Bonded;
+            const ClosedGapIntegral part = bonded ? ClosedGapIntegral{} : closed_gap_integral(t.surface_gap_m[k], a, c, u);
+            const double closed = bonded ? u.area_m2 : part.closed_area_m2;
             if (closed >= u.area_m2 * (1.0 - 1e-14)) {  // bonded, or unbonded and fully closed: exact
                 energy += 0.5 * kn * radius * radius * flat_joint_gap_squared_integral(t.surface_gap_m[k], a, c, u);
             } else if (closed > 0.0) {
-                const double nf = t.element_normal_n[slot];
+                const double nf = kn * part.gap_area_m3 * (radius * radius);  // element_normal_force
                 energy += 0.5 * nf * nf / (kn * closed * radius * radius);
             }
         }

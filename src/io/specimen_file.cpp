@@ -105,7 +105,7 @@ std::string specimen_bytes(const Specimen& s) {
     w.put_all(t.normal_stiffness); w.put_all(t.initial_gap_m); w.put_all(t.surface_gap_m); w.put_all(t.bend_rad);
     w.put_all(t.shear_displacement_m); w.put_all(t.axis1); w.put_all(t.normal); w.put_all(t.tensile_strength_pa);
     w.put_all(t.cohesion_pa); w.put_all(t.tan_friction_angle); w.put_all(t.bonded_elements);
-    w.put_all(t.element_state); w.put_all(t.element_shear_n); w.put_all(t.element_normal_n);
+    w.put_all(t.element_state); w.put_all(t.element_shear_n);
     w.put_all(t.force); w.put_all(t.moment2);
 
     return seal(kMagic, kSpecimenFormatVersion, w.bytes);
@@ -126,7 +126,7 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
         r.fail("its element layout (rings, sectors) is out of range [1, 64]");
     if (per_joint != s.material.rings * s.material.sectors) r.fail("its element count does not match its layout");
     r.expect_count(balls, 48, "balls");
-    r.expect_count(joints, 196 + 25 * static_cast<std::size_t>(per_joint), "joints");
+    r.expect_count(joints, 196 + (version <= 3 ? 25 : 17) * static_cast<std::size_t>(per_joint), "joints");
     const auto shape = r.get<std::uint32_t>();
     if (shape > 2) r.fail("its vessel shape is unknown");
     s.vessel.shape = static_cast<VesselSpec::Shape>(shape);
@@ -165,9 +165,10 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     r.get_all(t.element_state, e);
     if (version == 1) r.get_all(shear_v1, e);
     else r.get_all(t.element_shear_n, e);
-    r.get_all(t.element_normal_n, e);
-    // Versions 1 and 2 also held the elements' moments and the moment on ball1, which follow from the rest.
-    std::vector<double> moments_v2;
+    // Versions 1 to 3 also held the elements' normal forces, 1 and 2 their moments and the moment on
+    // ball1: they follow from the rest.
+    std::vector<double> normals_v3, moments_v2;
+    if (version <= 3) r.get_all(normals_v3, e);
     std::vector<Vec3> moment1_v2;
     if (version <= 2) r.get_all(moments_v2, e), r.get_all(moments_v2, e);
     r.get_all(t.force, joints);

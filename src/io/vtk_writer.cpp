@@ -127,7 +127,7 @@ void write_joints_vtu(const std::string& path, const BallStore& balls, const Joi
         bonded.push_back(joints.bonded_elements[k]);
         state.push_back(joints.bonded_elements[k] == e ? 0 : joints.bonded_elements[k] > 0 ? 1 : 2);
         double f = 0;
-        for (int m = 0; m < e; ++m) f += joints.element_normal_n[joints.element(k, m)];
+        for (int m = 0; m < e; ++m) f += element_normal_force(joints, k, m);
         normal_force.push_back(f);
     }
     Grid g(balls.position);

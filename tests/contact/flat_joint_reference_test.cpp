@@ -150,6 +150,10 @@ TEST(FlatJointKernel, MatchesTheGlobalVectorReferenceThroughBreakageAndSlip) {
             scale = std::max({scale, norm(ref.force), norm(ref.moment) / radius});
             ASSERT_LE(norm(t.force[0] - ref.force), 1e-12 * scale) << "joint " << joint << " step " << s;
             ASSERT_LE(norm(t.moment2[0] - ref.moment), 1e-12 * scale * radius) << "joint " << joint << " step " << s;
+            // The elements' normal forces, which the table does not store, follow from its state.
+            double normal_sum = 0.0;
+            for (int e = 0; e < t.elements_per_joint; ++e) normal_sum += element_normal_force(t, 0, e);
+            ASSERT_NEAR(normal_sum, -dot(ref.force, n), 1e-12 * scale) << "joint " << joint << " step " << s;
             ASSERT_EQ(fast_events.size(), ref_events.size()) << "joint " << joint << " step " << s;
             for (std::size_t e = 0; e < ref_events.size(); ++e) {
                 EXPECT_EQ(fast_events[e].element, ref_events[e].element);

@@ -142,8 +142,9 @@ TEST(FlatJointMaterial, AReassignedMaterialCarriesTheElementsOnAsIfItHadBeenTher
     EXPECT_EQ(first.flat_joint_params().friction, 0.3);
     for (int e = 0; e < x.elements_per_joint; ++e) {
         const std::size_t k = x.element(0, e);
-        ASSERT_GT(std::abs(y.element_normal_n[k]), 1e-3);
-        EXPECT_NEAR(x.element_normal_n[k], y.element_normal_n[k], 1e-9 * std::abs(y.element_normal_n[k]));
+        const double nx = element_normal_force(x, 0, e), ny = element_normal_force(y, 0, e);
+        ASSERT_GT(std::abs(ny), 1e-3);
+        EXPECT_NEAR(nx, ny, 1e-9 * std::abs(ny));
         const Vec2 mx = element_moments(x, 0, e), my = element_moments(y, 0, e);
         EXPECT_NEAR(mx.x, my.x, 1e-9 * std::abs(my.x) + 1e-18);
         EXPECT_NEAR(mx.y, my.y, 1e-9 * std::abs(my.y) + 1e-18);

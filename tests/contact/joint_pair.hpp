@@ -58,7 +58,7 @@ inline JointLoad joint_load(const Simulation& sim, std::size_t k = 0) {
     const Vec3 t1 = t.axis1[k], t2 = cross(t.normal[k], t1);
     for (int e = 0; e < t.elements_per_joint; ++e) {
         const std::size_t slot = t.element(k, e);
-        l.normal_n += t.element_normal_n[slot];
+        l.normal_n += element_normal_force(t, k, e);
         const FlatJointElement& u = t.unit_elements[static_cast<std::size_t>(e)];
         const Vec3 centroid = (t1 * u.centroid_x_m + t2 * u.centroid_y_m) * t.radius_m[k];
         const Vec2 m = element_moments(t, k, e);

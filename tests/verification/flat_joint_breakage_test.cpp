@@ -140,9 +140,8 @@ Vec3 normal_loads(const Simulation& sim) {
     const JointTable& t = sim.joints();
     Vec3 f;
     for (int e = 0; e < t.elements_per_joint; ++e) {
-        const std::size_t slot = t.element(0, e);
         const Vec2 m = element_moments(t, 0, e);
-        f += Vec3{t.element_normal_n[slot], m.y, -m.x};
+        f += Vec3{element_normal_force(t, 0, e), m.y, -m.x};
     }
     return f;
 }
