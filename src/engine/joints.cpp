@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include <omp.h>
@@ -198,13 +199,36 @@ void Simulation::compute_joint_forces(double dt) {
                 q.queued = 0;
             };
             const double* records = ball_records_.data();
-            for (std::size_t k = block * kReductionBlock; k < end; ++k) {
-                // The partner ball of a joint a few groups ahead, fetched early: ball2 is the one that jumps.
+            // The partner ball of a joint a few groups ahead, fetched early: ball2 is the one that jumps.
+            auto prefetch_partner = [&](std::size_t k) {
                 if (k + kPrefetchJoints < m) {
                     const double* ahead = records + kBallRecord * static_cast<std::size_t>(joints_.ball2[k + kPrefetchJoints]);
                     __builtin_prefetch(ahead);
                     __builtin_prefetch(ahead + kBallRecord - 1);
                 }
+            };
+            const std::uint8_t* active = joints_.active.data();
+            const std::uint16_t* bonded = joints_.bonded_elements.data();
+            for (std::size_t k = block * kReductionBlock; k < end; ++k) {
+                // A whole group of active, wholly bonded joints with the intact queue empty (the common case):
+                // into the kernel as it is, without queueing joint by joint. The queue would have held the
+                // same joints, and nothing else runs between them: the same bits.
+                if (intact_kernel && intact.queued == 0 && k + kJointLanes <= end) {
+                    bool whole = true;
+                    for (int l = 0; l < kJointLanes; ++l)
+                        whole &= (active[k + static_cast<std::size_t>(l)] != 0) & (bonded[k + static_cast<std::size_t>(l)] == elements);
+                    if (whole) {
+                        for (int l = 0; l < kJointLanes; ++l) {
+                            prefetch_partner(k + static_cast<std::size_t>(l));
+                            intact.lanes[l] = static_cast<std::uint32_t>(k) + static_cast<std::uint32_t>(l);
+                        }
+                        intact.queued = kJointLanes;
+                        flush(intact, false);
+                        k += kJointLanes - 1;
+                        continue;
+                    }
+                }
+                prefetch_partner(k);
                 if (!joints_.active[k]) continue;
                 if (intact_kernel) {
                     const bool whole = joints_.bonded_elements[k] == elements;
@@ -243,8 +267,13 @@ void Simulation::compute_joint_forces(double dt) {
     // joins the contact table at once, out of touch (the neighbour list stays as it is: the pair is now
     // on it, and the time step, which counts an overlapping joined pair's linear stiffness, stays safe).
     std::vector<BallPair> freed;
+    const std::uint8_t* flags = joint_delete_.data();  // 0 or 1: the next 1 found by memchr (most steps none)
     for (std::size_t k = 0; k < m; ++k) {
-        if (!joint_delete_[k] || !joints_.active[k]) continue;
+        const void* next = std::memchr(flags + k, 1, m - k);
+        if (next == nullptr) break;
+        k = static_cast<std::size_t>(static_cast<const std::uint8_t*>(next) - flags);
+        joint_delete_[k] = 0;  // so that a deleted joint is not found again
+        if (!joints_.active[k]) continue;
         joints_.active[k] = 0;
         joints_.force[k] = {};
         joints_.moment2[k] = {};

@@ -18,6 +18,8 @@ using Clock = std::chrono::steady_clock;
 
 // How many groups of contacts ahead the step fetches the partner balls' records.
 constexpr std::size_t kPrefetchGroups = 6;
+// How many joint entries ahead the gather fetches a joint's force and moment (about three balls' worth).
+constexpr std::size_t kGatherPrefetchEntries = 24;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -361,8 +363,17 @@ void Simulation::gather_forces() {
         }
         if (i + 1 < joint_adjacency_.offsets.size()) {
             const JointTable& t = joints_;
+            const std::uint32_t* entries = joint_adjacency_.entries.data();
+            const std::size_t entry_count = joint_adjacency_.entries.size();
             for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
-                const std::uint32_t entry = joint_adjacency_.entries[e];
+                // A joint a few entries ahead (a later ball's, at the end of a ball's list): its force and
+                // moment, which the joint step wrote out of cache's reach on large specimens, fetched early.
+                if (e + kGatherPrefetchEntries < entry_count) {
+                    const std::uint32_t ahead = entries[e + kGatherPrefetchEntries] >> 1;
+                    __builtin_prefetch(&t.force[ahead]);
+                    __builtin_prefetch(&t.moment2[ahead]);
+                }
+                const std::uint32_t entry = entries[e];
                 const std::uint32_t k = entry >> 1;
                 if (entry & 1u) {
                     f += t.force[k];
