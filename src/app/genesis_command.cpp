@@ -71,13 +71,13 @@ void genesis_command(const GenesisOptions& o) {
 }
 
 void info_command(const std::string& path, bool json) {
-    const Specimen s = read_specimen(path);
+    std::uint32_t version = 0;
+    const Specimen s = read_specimen(path, &version);
     if (json) {
         std::cout << report_json(s).dump(2) << std::endl;
         return;
     }
-    std::fprintf(stderr, "%s: crushlab specimen, format version %u, checksum verified\n", path.c_str(),
-                 kSpecimenFormatVersion);
+    std::fprintf(stderr, "%s: crushlab specimen, format version %u, checksum verified\n", path.c_str(), version);
     print_report(s);
 }
 

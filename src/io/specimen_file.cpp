@@ -113,9 +113,10 @@ std::string specimen_bytes(const Specimen& s) {
 
 void write_specimen(const std::string& path, const Specimen& s) { write_file_atomic(path, specimen_bytes(s)); }
 
-Specimen parse_specimen(const std::string& bytes, const std::string& path) {
+Specimen parse_specimen(const std::string& bytes, const std::string& path, std::uint32_t* version_out) {
     std::uint32_t version = 0;
     Reader r = open_sealed(bytes, kMagic, 1, kSpecimenFormatVersion, path, "is not a valid specimen file", version);
+    if (version_out != nullptr) *version_out = version;
     Specimen s;
     const auto balls = r.get<std::uint64_t>();
     const auto joints = r.get<std::uint64_t>();
@@ -192,6 +193,6 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path) {
     return s;
 }
 
-Specimen read_specimen(const std::string& path) { return parse_specimen(read_file(path), path); }
+Specimen read_specimen(const std::string& path, std::uint32_t* version) { return parse_specimen(read_file(path), path, version); }
 
 }  // namespace crushlab

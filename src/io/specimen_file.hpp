@@ -23,10 +23,11 @@ std::string specimen_bytes(const Specimen& s);
 /// Writes it to path through a temporary file renamed on success.
 void write_specimen(const std::string& path, const Specimen& s);
 /// Reads and verifies a specimen file: the whole-file checksum first, then the structure. Throws
-/// InputError (naming the file and what is wrong) for a bad magic, version, size or checksum.
-Specimen read_specimen(const std::string& path);
+/// InputError (naming the file and what is wrong) for a bad magic, version, size or checksum. The file's
+/// format version goes to *version when given.
+Specimen read_specimen(const std::string& path, std::uint32_t* version = nullptr);
 /// The same from bytes already in memory (path only names the source in messages).
-Specimen parse_specimen(const std::string& bytes, const std::string& path);
+Specimen parse_specimen(const std::string& bytes, const std::string& path, std::uint32_t* version = nullptr);
 
 /// The genesis report as JSON (the top level of `crushlab info --json` and genesis.json).
 nlohmann::json report_json(const Specimen& s);

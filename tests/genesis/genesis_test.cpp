@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "io/binary_archive.hpp"
 #include "io/specimen_file.hpp"
 
 namespace crushlab {
@@ -89,6 +91,25 @@ TEST_F(SmallSpecimens, ReleasedSpecimenIsAtRestStressFreeAndKeepsItsShape) {
 TEST_F(SmallSpecimens, SpecimenFileRoundTripsBitExactly) {
     const std::string bytes = specimen_bytes(*cylinder_);
     EXPECT_EQ(specimen_bytes(parse_specimen(bytes, "mem.clb")), bytes);
+}
+
+TEST_F(SmallSpecimens, AVersion3FileWithElementNormalForcesIsStillRead) {
+    // Version 3 held the elements' normal forces between their shear forces and the joints' forces (the
+    // last two arrays, 48 bytes a joint): build such a file from today's bytes (header 24 bytes, checksum 8).
+    const std::string bytes = specimen_bytes(*cylinder_);
+    const std::size_t joints = cylinder_->joints.size();
+    const std::size_t elements = joints * static_cast<std::size_t>(cylinder_->joints.elements_per_joint);
+    ASSERT_GT(joints, 100u);
+    const std::string payload = bytes.substr(24, bytes.size() - 32);
+    const std::size_t tail = 48 * joints;
+    const std::string normals(8 * elements, '\x7f');  // any values: they are read and dropped
+    char magic[8];
+    std::copy(bytes.begin(), bytes.begin() + 8, magic);
+    const std::string v3 = seal(magic, 3, payload.substr(0, payload.size() - tail) + normals + payload.substr(payload.size() - tail));
+    std::uint32_t version = 0;
+    const Specimen read = parse_specimen(v3, "v3.clb", &version);
+    EXPECT_EQ(version, 3u);
+    EXPECT_EQ(specimen_bytes(read), bytes);
 }
 
 TEST_F(SmallSpecimens, DamagedSpecimenFilesAreRefusedWithTheReason) {
