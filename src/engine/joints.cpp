@@ -229,9 +229,9 @@ void Simulation::compute_joint_forces(double dt) {
                     }
                 }
                 prefetch_partner(k);
-                if (!joints_.active[k]) continue;
+                if (!active[k]) continue;
                 if (intact_kernel) {
-                    const bool whole = joints_.bonded_elements[k] == elements;
+                    const bool whole = bonded[k] == elements;
                     Queue& q = whole ? intact : unbonded;
                     q.lanes[q.queued++] = static_cast<std::uint32_t>(k);
                     if (q.queued == kJointLanes) flush(q, !whole);
