@@ -6,6 +6,7 @@ add_executable(crushlab_tests
   core/vec3_test.cpp
   contact/flat_joint_geometry_test.cpp
   contact/flat_joint_test.cpp
+  contact/flat_joint_choices_test.cpp
   contact/flat_joint_reference_test.cpp
   model/ball_store_test.cpp
   model/contact_table_test.cpp

@@ -10,7 +10,8 @@ axis) and RUN_DIR/plots/sections.png: the cross-section through the loading axis
 ball radii thick) at each load stage the run reached and after failure, the balls of the latest snapshot
 (snapshots/*.csv) and the cracks so far (cracks.csv) in two colours, tension and shear; after failure the
 balls are coloured by fragment; and for the ball-plane test RUN_DIR/plots/velocity.png: the velocity field
-in that slab just after failure relative to the sphere's mean, with the cone core marked, and
+in that slab just after failure relative to the sphere's mean, with both cone rules' regions marked (the
+kinematic core in orange, the bonded cone with black rims, also in the sections' after-failure panel), and
 RUN_DIR/plots/intact_bonds.png: the whole joints per ball against distance from the loading axis and
 depth under the top plate, after failure and at the end (the cone of intact bonds looked at directly). Needs Debian's python3-matplotlib (use /usr/bin/python3). Exit status 2 when a run directory
 lacks its inputs."""
@@ -50,7 +51,9 @@ def curve(run, h, s):
     if test == "ucs":
         strain = [100 * e for e in h["axial_strain"]]
         stress = [p * 1e-6 for p in h["stress_pa"]]
-        ax.plot(strain, stress, color="C0", label="axial strain (platens)")
+        ax.plot(strain, stress, color="C0", lw=0.8, ls="--", label="axial strain (platens)")
+        if "axial_strain_spheres" in h:
+            ax.plot([100 * e for e in h["axial_strain_spheres"]], stress, color="C0", label="axial strain (measurement spheres)")
         ax.plot([100 * e for e in h["radial_strain"]], stress, color="C1", label="radial strain (measurement spheres)")
         e50 = s.get("young_modulus_pa", 0)
         peak = s["ucs_pa"] * 1e-6
@@ -82,7 +85,17 @@ def curve(run, h, s):
             for st in s.get("stages", []):
                 if st["reached"]:
                     ax.axhline(st["force_n"] * 1e-3, color="grey", lw=0.5, ls=":")
-            ax.set_title("Ball-plane: peak %.4g kN, stiffness %.4g kN/mm" % (peak, k))
+            E, nu = s.get("hertz_young_modulus_pa", 0), s.get("hertz_poisson_ratio", 0)
+            if E > 0 and dp > 0:
+                # An elastic sphere of the material's E and nu between rigid plates (two contacts at delta/2).
+                D = s.get("specimen", {}).get("diameter_m", 0) or s.get("initial_length_m", 0)
+                xs = [dp * 1.2 * i / 100 for i in range(101)]
+                hz = [1e-3 * (2 ** 0.5 / 3) * E / (1 - nu * nu) * (D / 2) ** 0.5 * (1e-3 * x) ** 1.5 for x in xs]
+                keep = [(x, y) for x, y in zip(xs, hz) if y <= 1.3 * peak]
+                ax.plot([p[0] for p in keep], [p[1] for p in keep], color="C2", lw=1.0,
+                        label="Hertz, elastic sphere (E %.3g GPa, nu %.2f)" % (E * 1e-9, nu))
+            ks = s.get("secant_stiffness_n_per_m", 0) * 1e-6
+            ax.set_title("Ball-plane: peak %.4g kN, main stage %.4g kN/mm, secant %.4g kN/mm" % (peak, k, ks))
         else:
             ax.set_title("Brazilian: sigma_t %.4g MPa" % (s["tensile_strength_pa"] * 1e-6))
         ax.set_xlabel("platen displacement (mm)")
@@ -139,6 +152,10 @@ def sections(run, s):
     half = 1.5 * radius
     stages = [st for st in s.get("stages", []) if st["reached"]]
     final = snaps[-1]
+    # The bonded cone (bonded_cone.csv, found in the failure snapshot) outlined in the after-failure panel.
+    bonded = set()
+    if s.get("bonded_cone", {}).get("balls", 0) and os.path.isfile(os.path.join(run, "bonded_cone.csv")):
+        bonded = {r["id"] for r in read_csv(os.path.join(run, "bonded_cone.csv"))}
     panels = [(st["label"], st["step"], st["force_n"]) for st in stages] + [("after failure", final["step"], final["force_n"])]
     cols = min(3, len(panels))
     rows = (len(panels) + cols - 1) // cols
@@ -146,7 +163,7 @@ def sections(run, s):
     palette = ["#4c72b0", "#dd8452", "#55a868", "#8172b3", "#937860", "#da8bc3", "#8c8c8c", "#ccb974"]
     for ax, (label, step, force) in zip(axes.flat, panels):
         snap = [x for x in snaps if x["step"] <= step][-1]
-        circles, colours = [], []
+        circles, colours, edges = [], [], []
         for r in balls[snap["label"]]:
             d = float(r[n]) - centre
             rr = float(r["radius_m"])
@@ -155,7 +172,13 @@ def sections(run, s):
             circles.append(Circle((1e3 * float(r[a]), 1e3 * float(r[b])), 1e3 * (rr * rr - d * d) ** 0.5))
             frag = int(r.get("fragment", -1) or -1) if label == "after failure" else -1
             colours.append(palette[frag % len(palette)] if 0 <= frag < 8 else "#d9d9d9")
-        ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors="white", linewidths=0.2))
+            edges.append("black" if label == "after failure" and r["id"] in bonded else "white")
+        ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges, linewidths=0.2))
+        if label == "after failure" and bonded:
+            bc = s["bonded_cone"]
+            ax.text(0.02, 0.98, "bonded cone (black rims): %s, %d balls, %.1f x %.1f mm"
+                    % ("found" if bc.get("found") else "not found", bc["balls"], 1e3 * bc["diameter_m"], 1e3 * bc["depth_m"]),
+                    transform=ax.transAxes, fontsize=7, va="top")
         for mode, colour in (("tension", "#d62728"), ("shear", "#1f77b4")):
             pts = [(1e3 * float(c[a]), 1e3 * float(c[b])) for c in cracks
                    if c["mode"] == mode and int(c["step"]) <= step and abs(float(c[n]) - centre) <= half]
@@ -188,14 +211,16 @@ def velocity(run, s):
     if s.get("test") != "ball_plane" or not snap or not os.path.isfile(os.path.join(run, snap[0]["csv"])):
         return False
     rows = read_csv(os.path.join(run, snap[0]["csv"]))
-    core = set()
+    core, bonded = set(), set()
     if os.path.isfile(os.path.join(run, "cone_core.csv")):
         core = {r["id"] for r in read_csv(os.path.join(run, "cone_core.csv"))}
+    if os.path.isfile(os.path.join(run, "bonded_cone.csv")):
+        bonded = {r["id"] for r in read_csv(os.path.join(run, "bonded_cone.csv"))}
     n = len(rows)
     mean = [sum(float(r[k]) for r in rows) / n for k in ("vx_m_per_s", "vy_m_per_s", "vz_m_per_s")]
     radius = sum(float(r["radius_m"]) for r in rows) / n
     centre = sum(float(r["y_m"]) for r in rows) / n
-    circles, colours, arrows = [], [], []
+    circles, colours, edges, arrows = [], [], [], []
     for r in rows:
         d = float(r["y_m"]) - centre
         rr = float(r["radius_m"])
@@ -204,9 +229,10 @@ def velocity(run, s):
         x, z = 1e3 * float(r["x_m"]), 1e3 * float(r["z_m"])
         circles.append(Circle((x, z), 1e3 * (rr * rr - d * d) ** 0.5))
         colours.append("#f4a582" if r["id"] in core else "#e0e0e0")
+        edges.append("black" if r["id"] in bonded else "white")
         arrows.append((x, z, float(r["vx_m_per_s"]) - mean[0], float(r["vz_m_per_s"]) - mean[2]))
     fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
-    ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors="white", linewidths=0.2))
+    ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges, linewidths=0.3))
     if arrows:
         q = ax.quiver([a[0] for a in arrows], [a[1] for a in arrows], [a[2] for a in arrows], [a[3] for a in arrows],
                       color="#333333", width=0.0025, angles="xy")
@@ -215,6 +241,10 @@ def velocity(run, s):
     cc = s.get("cone_core", {})
     note = ("cone core (orange): %d balls, %.1f mm across, %.1f mm deep" % (cc["balls"], 1e3 * cc["diameter_m"], 1e3 * cc["depth_m"])
             if cc.get("found") else "no cone core found: " + cc.get("note", ""))
+    bc = s.get("bonded_cone", {})
+    if bc:
+        note += "\nbonded cone (black rims): " + ("%d balls, %.1f mm across, %.1f mm deep" % (bc["balls"], 1e3 * bc["diameter_m"], 1e3 * bc["depth_m"])
+                                                 if bc.get("found") else "not found: " + bc.get("note", ""))
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.set_xlabel("x (mm)")

@@ -1,9 +1,11 @@
 #pragma once
-/// \file The cone core under the loading plate (docs/lab-tests.md, "The cone core"): found kinematically
-/// in the state just after failure — grown from the balls touching the plate through fully bonded joints,
-/// but only into balls that move with the plate — and measured: diameter at the contact plane, depth,
-/// apex angle fitted to its rim, ball count, shear share of the cracks on its boundary, and its velocity
-/// relative to the rest of the specimen.
+/// \file The cone core under the loading plate (docs/lab-tests.md, "The cone core"), found in the state just
+/// after failure by two rules, each grown from the balls touching the plate through fully bonded joints:
+/// the kinematic rule grows only into balls that move with the plate; the bonded rule (the paper's
+/// description, "a circular area under the loading plane with a significantly smaller number of cracks")
+/// only into balls that keep a set share of their initial joints whole, and reports nothing when the region
+/// leaks into a half. Both are measured alike: diameter at the contact plane, depth, apex angle fitted to
+/// its rim, ball count, shear share of the cracks on its boundary, and its velocity relative to the rest.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,5 +46,26 @@ struct ConeCore {
 };
 
 ConeCore find_cone_core(const ConeCoreInput& in);
+
+/// The state the bonded rule reads, by ball index: every joint the run installed, whole or not.
+struct BondedConeInput {
+    std::vector<Vec3> position_m, velocity_m_per_s;
+    std::vector<double> radius_m, mass_kg;
+    struct Joint {
+        std::uint32_t ball1, ball2;
+        bool intact;  ///< active and every element bonded
+    };
+    std::vector<Joint> joints;
+    std::vector<ConeCoreInput::Crack> cracks;
+    Vec3 plate_point_m;
+    Vec3 plate_normal;               ///< unit, from the plate into the specimen
+    double joint_fraction = 0.5;     ///< a ball joins while it keeps at least this share of its joints whole
+    double max_mass_share = 0.2;     ///< a region holding more of the specimen's mass has leaked: not found
+};
+
+/// The bonded rule. Found only if some ball touching the plate keeps its share, the region is at least
+/// two mean ball diameters deep, and it holds at most max_mass_share of the mass; `note` says which
+/// condition failed (the measured region is still reported then).
+ConeCore find_bonded_cone(const BondedConeInput& in);
 
 }  // namespace crushlab

@@ -86,7 +86,8 @@ SnapshotState load_snapshot_state(const std::string& dir_name, const std::string
         st.index[s.id] = static_cast<std::uint32_t>(st.balls.add(s));
     }
     const int j1 = jt.column(joints_path, "ball1_id"), j2 = jt.column(joints_path, "ball2_id"),
-              jb = jt.column(joints_path, "bonded_elements"), je = jt.column(joints_path, "elements");
+              jb = jt.column(joints_path, "bonded_elements"), je = jt.column(joints_path, "elements"),
+              ja = jt.column(joints_path, "active", false);  // older runs list only the active joints
     const auto ball_of = [&](double id, int line) {
         const auto it = st.index.find(static_cast<std::uint64_t>(id));
         if (it == st.index.end()) throw InputError(joints_path, line, "", "names a ball that " + balls_path + " does not hold");
@@ -97,20 +98,23 @@ SnapshotState load_snapshot_state(const std::string& dir_name, const std::string
         const std::uint32_t a = ball_of(r[static_cast<std::size_t>(j1)], static_cast<int>(k + 2));
         const std::uint32_t c = ball_of(r[static_cast<std::size_t>(j2)], static_cast<int>(k + 2));
         const auto bonded = static_cast<std::uint16_t>(r[static_cast<std::size_t>(jb)]);
+        const bool active = ja < 0 || r[static_cast<std::size_t>(ja)] != 0.0;
         st.joints.ball1.push_back(a);
         st.joints.ball2.push_back(c);
-        st.joints.active.push_back(1);
-        st.joints.bonded_elements.push_back(bonded);
-        if (bonded == static_cast<std::uint16_t>(r[static_cast<std::size_t>(je)])) st.intact.push_back({a, c});
+        st.joints.active.push_back(active ? 1 : 0);
+        st.joints.bonded_elements.push_back(active ? bonded : 0);
+        const bool whole = active && bonded == static_cast<std::uint16_t>(r[static_cast<std::size_t>(je)]);
+        st.whole.push_back(whole ? 1 : 0);
+        if (whole) st.intact.push_back({a, c});
     }
     return st;
 }
 
 namespace {
 
-/// The cone core of a snapshot already read, with the run's cracks (those up to its step count).
-ConeCore cone_core_of(const std::string& dir_name, const nlohmann::json& snapshot, const SnapshotState& st,
-                      const std::vector<CrackRecord>& cracks) {
+/// Both cone rules in a snapshot already read, with the run's cracks (those up to its step count).
+ConeRegions cone_regions_of(const std::string& dir_name, const nlohmann::json& snapshot, const SnapshotState& st,
+                            const std::vector<CrackRecord>& cracks, const BondedConeParams& params) {
     const std::string label = snapshot.at("label").get<std::string>();
     if (!snapshot.contains("walls") || !snapshot["walls"].contains("top"))
         throw InputError((fs::path(dir_name) / "summary.json").string(), 0, "outputs.snapshots", "the " + label +
@@ -131,17 +135,44 @@ ConeCore cone_core_of(const std::string& dir_name, const nlohmann::json& snapsho
     in.plate_normal = vec(top.at("normal"));
     in.plate_velocity_m_per_s = vec(top.at("velocity_m_per_s"));
     in.velocity_fraction = kConeVelocityFraction;
-    return find_cone_core(in);
+
+    BondedConeInput b;
+    b.position_m = in.position_m;
+    b.velocity_m_per_s = in.velocity_m_per_s;
+    b.radius_m = in.radius_m;
+    b.mass_kg = st.balls.mass;
+    for (std::size_t k = 0; k < st.joints.ball1.size(); ++k)
+        b.joints.push_back({st.joints.ball1[k], st.joints.ball2[k], st.whole[k] != 0});
+    b.cracks = in.cracks;
+    b.plate_point_m = in.plate_point_m;
+    b.plate_normal = in.plate_normal;
+    b.joint_fraction = params.joint_fraction;
+    b.max_mass_share = params.max_mass_share;
+    return {find_cone_core(in), find_bonded_cone(b)};
+}
+
+nlohmann::json cone_json(const ConeCore& cone, const nlohmann::json& failure) {
+    return {{"found", cone.found},
+            {"note", cone.note},
+            {"snapshot", "failure"},
+            {"step", failure["step"]},
+            {"balls", cone.balls},
+            {"diameter_m", cone.diameter_m},
+            {"depth_m", cone.depth_m},
+            {"apex_angle_deg", cone.apex_angle_deg},
+            {"boundary_cracks", cone.boundary_cracks},
+            {"boundary_shear_share", cone.boundary_shear_share},
+            {"relative_velocity_m_per_s", cone.relative_velocity_m_per_s}};
 }
 
 }  // namespace
 
-ConeCore cone_core_from_files(const std::string& dir_name, const nlohmann::json& snapshot) {
-    return cone_core_of(dir_name, snapshot, load_snapshot_state(dir_name, snapshot.at("label").get<std::string>()),
-                        read_crack_log((fs::path(dir_name) / "cracks.csv").string()));
+ConeRegions cone_regions_from_files(const std::string& dir_name, const nlohmann::json& snapshot, const BondedConeParams& params) {
+    return cone_regions_of(dir_name, snapshot, load_snapshot_state(dir_name, snapshot.at("label").get<std::string>()),
+                           read_crack_log((fs::path(dir_name) / "cracks.csv").string()), params);
 }
 
-RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& summary) {
+RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& summary, const BondedConeParams& params) {
     const fs::path dir(dir_name);
     RunAnalysis out;
     const std::vector<CrackRecord> cracks = read_crack_log((dir / "cracks.csv").string());
@@ -202,27 +233,27 @@ RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& s
         return out;
     }
     const SnapshotState at_failure = load_snapshot_state(dir_name, "failure");
-    const ConeCore cone = cone_core_of(dir_name, *failure, at_failure, cracks);
-    out.cone_core.assign(cone.member.begin(), cone.member.end());
-    {
+    const ConeRegions cones = cone_regions_of(dir_name, *failure, at_failure, cracks, params);
+    out.cone_core.resize(at_failure.balls.size());
+    for (std::size_t i = 0; i < out.cone_core.size(); ++i)
+        out.cone_core[i] = cones.kinematic.member[i] | (cones.bonded.member[i] << 1);
+    const auto write_members = [&](const ConeCore& cone, const char* file) {
         std::string csv = "id\n";
         for (std::size_t i = 0; i < cone.member.size(); ++i)
             if (cone.member[i]) csv += std::to_string(at_failure.balls.id[i]) + "\n";
-        write_file_atomic((dir / "cone_core.csv").string(), csv);
-    }
-    summary["cone_core"] = {{"found", cone.found},
-                            {"note", cone.note},
-                            {"snapshot", "failure"},
-                            {"step", (*failure)["step"]},
-                            {"balls", cone.balls},
-                            {"diameter_m", cone.diameter_m},
-                            {"depth_m", cone.depth_m},
-                            {"apex_angle_deg", cone.apex_angle_deg},
-                            {"boundary_cracks", cone.boundary_cracks},
-                            {"boundary_shear_share", cone.boundary_shear_share},
-                            {"relative_velocity_m_per_s", cone.relative_velocity_m_per_s},
-                            {"velocity_fraction", kConeVelocityFraction},
-                            {"balls_file", "cone_core.csv"}};
+        write_file_atomic((dir / file).string(), csv);
+    };
+    write_members(cones.kinematic, "cone_core.csv");
+    write_members(cones.bonded, "bonded_cone.csv");
+    summary["cone_core"] = cone_json(cones.kinematic, *failure);
+    summary["cone_core"]["rule"] = "kinematic: grown through whole joints into balls moving with the plate";
+    summary["cone_core"]["velocity_fraction"] = kConeVelocityFraction;
+    summary["cone_core"]["balls_file"] = "cone_core.csv";
+    summary["bonded_cone"] = cone_json(cones.bonded, *failure);
+    summary["bonded_cone"]["rule"] = "bonded: grown through whole joints into balls keeping a share of their joints whole";
+    summary["bonded_cone"]["joint_fraction"] = params.joint_fraction;
+    summary["bonded_cone"]["max_mass_share"] = params.max_mass_share;
+    summary["bonded_cone"]["balls_file"] = "bonded_cone.csv";
     return out;
 }
 
@@ -250,9 +281,14 @@ void analyze_command(const std::string& dir, bool progress) {
     if (!summary.contains("test"))
         throw InputError(summary_path.string(), 0, "test", "is missing: analyze works on lab-test run directories");
     nlohmann::json updated = summary;
-    analyze_run_directory(dir, updated);
+    BondedConeParams params;  // as the run used them; the defaults for runs older than the bonded rule
+    if (summary.contains("bonded_cone")) {
+        params.joint_fraction = summary["bonded_cone"].value("joint_fraction", params.joint_fraction);
+        params.max_mass_share = summary["bonded_cone"].value("max_mass_share", params.max_mass_share);
+    }
+    analyze_run_directory(dir, updated, params);
     // Only the analysis objects change; the run's own record stays as it was.
-    for (const char* key : {"crack_statistics", "fragments", "cone_core"})
+    for (const char* key : {"crack_statistics", "fragments", "cone_core", "bonded_cone"})
         if (updated.contains(key)) summary[key] = updated[key];
     write_file_atomic(summary_path.string(), summary.dump(2) + "\n");
     const bool plots = plot_lab_runs({dir}, progress);
@@ -263,6 +299,8 @@ void analyze_command(const std::string& dir, bool progress) {
             std::fprintf(stderr, "; cone core %zu balls, %.2f mm across, %.2f mm deep, apex %.0f deg",
                          summary["cone_core"]["balls"].get<std::size_t>(), 1e3 * summary["cone_core"]["diameter_m"].get<double>(),
                          1e3 * summary["cone_core"]["depth_m"].get<double>(), summary["cone_core"]["apex_angle_deg"].get<double>());
+        if (summary.contains("bonded_cone"))
+            std::fprintf(stderr, "; bonded cone %s", summary["bonded_cone"]["found"].get<bool>() ? "found" : "not found");
         std::fprintf(stderr, "%s\n", plots ? "; plots in plots/" : "; no plots (tools/plot_lab.py or matplotlib missing)");
     }
 }

@@ -27,22 +27,33 @@ struct SnapshotState {
     JointTable joints;
     std::map<std::uint64_t, std::uint32_t> index;  ///< ball id → index
     std::vector<std::pair<std::uint32_t, std::uint32_t>> intact;
+    std::vector<std::uint8_t> whole;  ///< per joint row: 1 when active with every element bonded
 };
 SnapshotState load_snapshot_state(const std::string& dir, const std::string& label);
 
-/// The cone core of a snapshot (its entry in summary.json's outputs.snapshots, with the plates), from its
-/// files and the cracks up to its step.
-ConeCore cone_core_from_files(const std::string& dir, const nlohmann::json& snapshot);
+/// The bonded rule's parameters (the ball–plane case's cone_joint_fraction and cone_max_mass_share).
+struct BondedConeParams {
+    double joint_fraction = 0.5;
+    double max_mass_share = 0.2;
+};
+
+/// Both rules' regions in a snapshot (its entry in summary.json's outputs.snapshots, with the plates), from
+/// its files and the cracks up to its step.
+struct ConeRegions {
+    ConeCore kinematic, bonded;
+};
+ConeRegions cone_regions_from_files(const std::string& dir, const nlohmann::json& snapshot, const BondedConeParams& params);
 
 struct RunAnalysis {
     std::vector<std::int32_t> ball_fragment;  ///< per ball of balls_final.csv (in its order)
-    std::vector<std::int32_t> cone_core;      ///< per ball of balls_failure.csv: 1 in the cone core (empty: none)
+    std::vector<std::int32_t> cone_core;      ///< per ball of balls_failure.csv: bit 0 the kinematic core, bit 1 the
+                                              ///< bonded cone (empty: no failure snapshot)
 };
 
-/// Writes crack_history.csv, fragments.csv and (ball–plane) cone_core.csv into dir (rename-atomic) and sets
-/// summary's crack_statistics, fragments and cone_core objects. Throws InputError naming a missing or
-/// malformed input file.
-RunAnalysis analyze_run_directory(const std::string& dir, nlohmann::json& summary);
+/// Writes crack_history.csv, fragments.csv and (ball–plane) cone_core.csv and bonded_cone.csv into dir
+/// (rename-atomic) and sets summary's crack_statistics, fragments, cone_core and bonded_cone objects.
+/// Throws InputError naming a missing or malformed input file.
+RunAnalysis analyze_run_directory(const std::string& dir, nlohmann::json& summary, const BondedConeParams& params);
 
 /// `crushlab analyze RUN_DIR`: the analysis again, summary.json rewritten (only those objects replaced),
 /// and the plots of tools/plot_lab.py.

@@ -1,5 +1,6 @@
 #include "app/paper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
@@ -49,9 +50,10 @@ double num(const nlohmann::json& j, const char* key) { return j.contains(key) ? 
 
 }  // namespace
 
-std::string paper_case_text(const std::string& test, bool quick) {
+std::string paper_case_text(const std::string& test, bool quick, std::uint64_t seed) {
     std::string text = embedded_file("examples/gypsum/" + test + ".toml");
     if (text.empty()) throw std::logic_error("no embedded case for " + test);
+    if (seed != 0) text = replace_line(text, "seed", std::to_string(seed));
     if (!quick) return text;
     // Quick: the same material and rules on small specimens (L/d about 12–16), not comparable with the paper.
     const std::string note = "# QUICK VARIANT written by `crushlab paper --quick`: small specimen, not comparable with the paper.\n";
@@ -94,15 +96,18 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
     r += "\n## Table 4: against the paper's numerical material (PFC3D)\n\n" + head;
     r += row("UCS", t4["ucs_pa"], num(ucs, "ucs_pa"), 1e-6, "MPa");
     r += row("Young's modulus E (secant at 50 %)", t4["young_modulus_pa"], num(ucs, "young_modulus_pa"), 1e-9, "GPa");
-    r += row("Poisson's ratio ν (measurement spheres)", t4["poisson_ratio"], num(ucs, "poisson_ratio"), 1.0, "", true);
+    r += row("Poisson's ratio ν (secant at 50 %, measurement spheres)", t4["poisson_ratio"], num(ucs, "poisson_ratio"), 1.0, "", true);
     r += row("tensile strength σ_t (Brazilian)", t4["tensile_strength_pa"], num(bz, "tensile_strength_pa"), 1e-6, "MPa");
     r += "\n## Table 1: against the laboratory gypsum\n\n" + head;
     r += row("UCS", t1["ucs_pa"], num(ucs, "ucs_pa"), 1e-6, "MPa");
     r += row("Young's modulus E", t1["young_modulus_pa"], num(ucs, "young_modulus_pa"), 1e-9, "GPa");
     r += row("Poisson's ratio ν", t1["poisson_ratio"], num(ucs, "poisson_ratio"), 1.0, "", true);
     r += row("tensile strength σ_t", t1["tensile_strength_pa"], num(bz, "tensile_strength_pa"), 1e-6, "MPa");
-    r += "\nAlso measured: tangent modulus (25–50 % of peak) " + fmt("%.4g GPa", num(ucs, "young_modulus_tangent_pa") * 1e-9) +
-         ", ν from the lateral-surface balls " + fmt("%.3f", num(ucs, "poisson_ratio_surface")) + ", axial strain at peak " +
+    r += "\nE and ν are secant values at 50 % of the peak with both strains from the measurement spheres. Also "
+         "measured: from the platens' axial strain E " + fmt("%.4g GPa", num(ucs, "young_modulus_platens_pa") * 1e-9) +
+         " and ν " + fmt("%.3f", num(ucs, "poisson_ratio_platens")) + "; chords over 25–50 % of the peak: modulus " +
+         fmt("%.4g GPa", num(ucs, "young_modulus_tangent_pa") * 1e-9) + ", ν " + fmt("%.3f", num(ucs, "poisson_ratio_chord")) +
+         "; ν from the lateral-surface balls " + fmt("%.3f", num(ucs, "poisson_ratio_surface")) + ", axial strain at peak " +
          fmt("%.4g", num(ucs, "axial_strain_at_peak")) + "; Brazilian cracks at the peak within D/6 of the loaded diameter: " +
          fmt("%.0f %%", 100.0 * num(bz, "central_band_share_at_peak")) + " of " + fmt("%.0f", num(bz, "cracks_at_peak")) + ".\n";
 
@@ -115,6 +120,10 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
     bp_row("peak force", bpn["peak_force_n"], bpl["peak_force_n"], num(bp, "peak_force_n"), 1e-3, "kN");
     bp_row("main-stage stiffness (30–80 % of peak)", bpn["stiffness_n_per_m"], bpl["stiffness_n_per_m"],
            num(bp, "stiffness_n_per_m"), 1e-6, "kN/mm");
+    bp_row("secant stiffness (peak force / displacement at peak)", 0, 0, num(bp, "secant_stiffness_n_per_m"), 1e-6, "kN/mm");
+    if (num(bp, "hertz_force_at_peak_displacement_n") > 0.0)
+        bp_row("Hertz sphere of the UCS's E and ν: secant to the same displacement", 0, 0,
+               num(bp, "hertz_force_at_peak_displacement_n") / std::max(num(bp, "displacement_at_peak_m"), 1e-30), 1e-6, "kN/mm");
     bp_row("initial-stage stiffness (< 30 % of peak)", 0, bpl["initial_stiffness_n_per_m"],
            num(bp, "initial_stiffness_n_per_m"), 1e-6, "kN/mm");
     bp_row("displacement at peak", 0, 0, num(bp, "displacement_at_peak_m"), 1e3, "mm");
@@ -139,17 +148,20 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
              fmt("%.1f %%", 100.0 * f["second_mass_fraction"].get<double>()) +
              "; the paper: the sphere splits into two main pieces).\n";
     }
-    if (bp.contains("cone_core")) {
-        const nlohmann::json& cc = bp["cone_core"];
+    auto cone_line = [&](const char* key, const char* rule) {
+        if (!bp.contains(key)) return;
+        const nlohmann::json& cc = bp[key];
         if (cc.value("found", false))
-            r += "\nCone core just after failure (kinematic, docs/lab-tests.md): " + std::to_string(cc["balls"].get<std::size_t>()) +
+            r += std::string("\nCone core just after failure, ") + rule + ": " + std::to_string(cc["balls"].get<std::size_t>()) +
                  " balls, " + fmt("%.1f mm", 1e3 * cc["diameter_m"].get<double>()) + " across and " +
                  fmt("%.1f mm", 1e3 * cc["depth_m"].get<double>()) + " deep, apex " + fmt("%.0f°", cc["apex_angle_deg"].get<double>()) +
                  ", " + fmt("%.0f %%", 100.0 * cc["boundary_shear_share"].get<double>()) +
                  " of its boundary cracks in shear (the experiment on the 50 mm sphere: about 11 mm across and 12 mm deep).\n";
         else
-            r += "\nNo cone core found just after failure: " + cc.value("note", std::string()) + ".\n";
-    }
+            r += std::string("\nNo cone core found just after failure by the ") + rule + ": " + cc.value("note", std::string()) + ".\n";
+    };
+    cone_line("cone_core", "kinematic rule (docs/lab-tests.md)");
+    cone_line("bonded_cone", "bonded rule (the paper's description, docs/lab-tests.md)");
     if (bp.contains("stages")) {
         r += "\n### Load stages\n\n| stage | force | reached | displacement | tension cracks | shear cracks |\n|---|---|---|---|---|---|\n";
         for (const nlohmann::json& st : bp["stages"])
@@ -190,7 +202,12 @@ void paper_command(const PaperOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     nlohmann::json summaries;
     for (const char* test : kTests) {
-        const std::string text = paper_case_text(test, o.quick);
+        std::string text = paper_case_text(test, o.quick, o.seed);
+        // The ball–plane test's Hertz curve takes the material's E and ν as this run's UCS measured them.
+        if (std::string(test) == "ball_plane" && summaries.contains("ucs") && num(summaries["ucs"], "young_modulus_pa") > 0.0) {
+            text = replace_line(text, "hertz_young_modulus_pa", fmt("%.6g", num(summaries["ucs"], "young_modulus_pa")));
+            text = replace_line(text, "hertz_poisson_ratio", fmt("%.4f", num(summaries["ucs"], "poisson_ratio")));
+        }
         const std::string case_path = (dir / "cases" / (std::string(test) + ".toml")).string();
         write_file_atomic(case_path, text);
         LabCase c = parse_lab_case(text, case_path);

@@ -1,6 +1,7 @@
 #pragma once
 /// \file `crushlab paper`: the paper's three lab tests on its calibrated gypsum, and report.md beside the
 /// paper's tables.
+#include <cstdint>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -12,6 +13,7 @@ namespace crushlab {
 struct PaperOptions {
     std::string out_dir;
     bool quick = false;          ///< small specimens (not comparable with the paper), for smoke tests
+    std::uint64_t seed = 0;      ///< genesis seed of the three specimens (0: the cases' own, 1)
     int threads = 0;
     std::string cache_dir;
     ExistingRun existing = ExistingRun::Refuse;
@@ -26,6 +28,6 @@ void paper_command(const PaperOptions& o);
 std::string paper_report(const nlohmann::json& summaries, const nlohmann::json& targets, bool quick, bool plots = false);
 
 /// The case text of a paper test ("ucs", "brazilian", "ball_plane"), full size or quick.
-std::string paper_case_text(const std::string& test, bool quick);
+std::string paper_case_text(const std::string& test, bool quick, std::uint64_t seed = 0);
 
 }  // namespace crushlab

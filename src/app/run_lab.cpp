@@ -84,6 +84,12 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         specimen.material = to;
     }
 
+    // The run's own joint choices (a specimen file does not store them).
+    specimen.material.deletion_rule = c.deletion_rule;
+    specimen.material.element_origin = c.element_origin;
+    if (c.element_origin == ElementOrigin::Random && !randomise_element_origins(specimen.joints, specimen.material.seed))
+        throw InputError(c.path, 0, "flat_joint.element_origin",
+                         "\"random\" needs stress-free joints, and the specimen's joints hold shear forces");
     SimulationSettings settings = c.settings;
     settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
     Simulation sim(settings);
@@ -91,6 +97,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     sim.adopt_flat_joints(specimen.joints, specimen.material);
     LabTest test(c.test, specimen.vessel);
     test.setup(sim);
+    const BondedConeParams cone_params{c.test.cone_joint_fraction, c.test.cone_max_mass_share};
 
     // A checkpoint: the streams' positions, the snapshots so far, the engine and the test.
     nlohmann::json snapshots = nlohmann::json::array();
@@ -141,12 +148,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                                const std::vector<std::int32_t>* cone) {
         write_balls_csv((dir / "snapshots" / ("balls_" + label + ".csv")).string(), sim.balls(), fragment, cone);
         if (label != "failure" && label != "final") return;
-        std::string csv = "ball1_id,ball2_id,bonded_elements,elements\n";
+        // Every installed joint, deleted ones with active 0 (the bonded cone counts a ball's initial joints).
+        std::string csv = "ball1_id,ball2_id,bonded_elements,elements,active\n";
         const JointTable& t = sim.joints();
         for (std::size_t k = 0; k < t.size(); ++k)
-            if (t.active[k])
-                csv += std::to_string(sim.balls().id[t.ball1[k]]) + "," + std::to_string(sim.balls().id[t.ball2[k]]) + "," +
-                       std::to_string(t.bonded_elements[k]) + "," + std::to_string(t.elements_per_joint) + "\n";
+            csv += std::to_string(sim.balls().id[t.ball1[k]]) + "," + std::to_string(sim.balls().id[t.ball2[k]]) + "," +
+                   std::to_string(t.active[k] ? t.bonded_elements[k] : 0) + "," + std::to_string(t.elements_per_joint) + "," +
+                   (t.active[k] ? "1" : "0") + "\n";
         write_file_atomic((dir / "snapshots" / ("joints_" + label + ".csv")).string(), csv);
     };
     auto write_snapshot_files = [&](const std::string& label, const std::vector<std::int32_t>* fragment,
@@ -200,8 +208,9 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         // Just after failure: the balls carry the cone-core flag (found from the files just written, as
         // `crushlab analyze` finds it).
         cracks.flush();
-        const ConeCore cone = cone_core_from_files(o.out_dir, snapshots.back());
-        const std::vector<std::int32_t> flags(cone.member.begin(), cone.member.end());
+        const ConeRegions cones = cone_regions_from_files(o.out_dir, snapshots.back(), cone_params);
+        std::vector<std::int32_t> flags(cones.kinematic.member.size());
+        for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = cones.kinematic.member[i] | (cones.bonded.member[i] << 1);
         write_snapshot_files(label, nullptr, &flags);
     };
 
@@ -291,6 +300,14 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["time_s"] = sim.time_s();
     j["time_step_s"] = sim.time_step_s();
     j["damping"] = settings.damping;
+    // The modelling choices the paper does not state (docs/validation.md, the sensitivity study).
+    j["choices"] = {{"platen_friction", c.test.platen_friction},
+                    {"platen_modulus_pa", c.test.platen_modulus_pa > 0.0 ? c.test.platen_modulus_pa
+                                                                        : specimen.material.effective_modulus_pa},
+                    {"platen_modulus_source", c.test.platen_modulus_pa > 0.0 ? "case" : "material E*"},
+                    {"deletion_rule", deletion_rule_name(c.deletion_rule)},
+                    {"deletion_opening_m", deletion_opening_m(specimen.material)},
+                    {"element_origin", element_origin_name(c.element_origin)}};
     j["wall_seconds"] = wall_s;
     j["ball_steps_per_second"] = wall_s > 0 ? static_cast<double>(sim.step_count() * sim.balls().size()) / wall_s : 0.0;
     j["threads"] = thread_count();
@@ -312,7 +329,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
                     {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};
-    const RunAnalysis analysis = analyze_run_directory(o.out_dir, j);
+    const RunAnalysis analysis = analyze_run_directory(o.out_dir, j, cone_params);
     // The final balls with their fragment; the cone core is marked in the failure snapshot it was found in.
     write_balls_csv((dir / "snapshots" / "balls_final.csv").string(), sim.balls(), &analysis.ball_fragment);
     if (c.vtk) write_snapshot_files("final", &analysis.ball_fragment, nullptr);

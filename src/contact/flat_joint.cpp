@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/rng.hpp"
+
 namespace crushlab {
 namespace {
 
@@ -45,6 +47,27 @@ Vec2 element_moments(const JointTable& t, std::size_t k, int e) {
 double element_normal_force(const JointTable& t, std::size_t k, int e) {
     const double radius = t.radius_m[k];
     return t.normal_stiffness[k] * element_gap_integral(t, k, e).gap_area_m3 * (radius * radius);  // flat_joint_step's order
+}
+
+const char* deletion_rule_name(DeletionRule r) { return r == DeletionRule::Pfc ? "pfc" : "gap"; }
+const char* element_origin_name(ElementOrigin o) { return o == ElementOrigin::Random ? "random" : "global"; }
+
+bool randomise_element_origins(JointTable& t, std::uint64_t seed) {
+    for (const Vec2& s : t.element_shear_n)
+        if (s.x != 0.0 || s.y != 0.0) return false;
+    // A stream of its own: the types' and strengths' draws (seed) stay as they were.
+    Rng rng(seed ^ 0x6a09e667f3bcc909ULL);
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+        const double c = std::cos(angle), s = std::sin(angle);
+        const Vec3 t1 = t.axis1[k], t2 = cross(t.normal[k], t1);
+        t.axis1[k] = normalized(t1 * c + t2 * s);
+        // Components on the new frame (t1', t2') = (c·t1 + s·t2, −s·t1 + c·t2).
+        const auto turn = [c, s](const Vec2& v) { return Vec2{c * v.x + s * v.y, -s * v.x + c * v.y}; };
+        t.bend_rad[k] = turn(t.bend_rad[k]);
+        t.shear_displacement_m[k] = turn(t.shear_displacement_m[k]);
+    }
+    return true;
 }
 
 Vec3 joint_axis_for(const Vec3& n) {
@@ -203,9 +226,8 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
     t.force[k] = t1 * shear_sum.x + t2 * shear_sum.y - n * normal_sum;
     t.moment2[k] = t2 * moment_x - t1 * moment_y + n * moment_n;
 
-    const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
     result.delete_joint = norm2(t.shear_displacement_m[k]) > 4.0 * r2 ||
-                          (bonded_left == 0 && g_s - t.initial_gap_m[k] > deletion_gap);
+                          (bonded_left == 0 && g_s - t.initial_gap_m[k] > deletion_opening_m(p));
     return result;
 }
 

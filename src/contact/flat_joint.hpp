@@ -16,6 +16,15 @@ enum class ElementState : std::uint8_t { Bonded = 0, BrokenTension = 1, BrokenSh
 /// How a bonded element broke.
 enum class CrackMode : std::uint8_t { Tension = 0, Shear = 1 };
 
+/// When a joint with no bonded element is deleted (docs/flat-joint.md, deletion): `Gap` once its surface gap
+/// has opened by more than deletion_gap_m; `Pfc` as PFC's contact detection does with the proximity the
+/// material package leaves after bonding (0): once its interface is open (g_s − g_0 > 0) and its balls no
+/// longer overlap.
+enum class DeletionRule : std::uint8_t { Gap = 0, Pfc = 1 };
+/// The angular origin t1 of a joint's element layout: `Global`, the coordinate axis least aligned with the
+/// normal (joint_axis_for); `Random`, that axis turned about the normal by a seeded uniform angle per joint.
+enum class ElementOrigin : std::uint8_t { Global = 0, Random = 1 };
+
 /// Parameters of the flat-joint material (names as in the case file).
 struct FlatJointParams {
     double effective_modulus_pa = 1e9;        ///< E* [Pa]: k_n = E*/(R1 + R2) per unit area
@@ -36,7 +45,21 @@ struct FlatJointParams {
     double gap_std_m = 0.0;                   ///< its standard deviation [m]
     double deletion_gap_m = -1.0;             ///< opening g_s − g_0 that deletes a fully broken joint; < 0: g_i
     std::uint64_t seed = 1;                   ///< seed of types and strengths
+    // Choices of the run, not of the specimen (a specimen file does not store them):
+    DeletionRule deletion_rule = DeletionRule::Gap;
+    ElementOrigin element_origin = ElementOrigin::Global;
 };
+
+/// The opening g_s − g_0 beyond which a joint with no bonded element meets the deletion rule's gap test
+/// (the Pfc rule adds, in the engine, that its balls no longer overlap).
+inline double deletion_opening_m(const FlatJointParams& p) {
+    if (p.deletion_rule == DeletionRule::Pfc) return 0.0;
+    return p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
+}
+
+/// "gap" / "pfc" and "global" / "random", as the case file spells them.
+const char* deletion_rule_name(DeletionRule r);
+const char* element_origin_name(ElementOrigin o);
 
 /// One element break, as logged in cracks.csv.
 struct CrackEvent {
@@ -190,6 +213,12 @@ double element_normal_force(const JointTable& t, std::size_t k, int e);
 /// ∫(g_s + a·x + c·y)² dA over a unit-radius element (a, c: slopes scaled by R̄); a bonded element's
 /// normal strain energy is ½·k_n·R̄²·this.
 double flat_joint_gap_squared_integral(double g_s, double a, double c, const FlatJointElement& e);
+
+/// Turns every joint's element layout about its normal by a uniform angle in [0, 2π) drawn from `seed` in
+/// joint order (ElementOrigin::Random). The in-plane state (θ_b, δ_s) keeps its vectors; returns false and
+/// changes nothing if an element holds a shear force (the layout can only turn while the joints are
+/// stress-free, as installed).
+bool randomise_element_origins(JointTable& t, std::uint64_t seed);
 
 /// The deterministic in-plane axis t1 of a normal n: the coordinate axis least aligned with n,
 /// projected onto the plane and normalised.

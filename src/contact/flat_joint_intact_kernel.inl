@@ -228,8 +228,7 @@ CRUSHLAB_LANE std::uint32_t intact_body(JointTable& t, const std::uint32_t* join
     const Pack3 moment2 = m_xc + cross(arm_j, force);
     Mask remove = slide.x * slide.x + slide.y * slide.y > 4.0 * r2;
     if constexpr (U) {
-        const double deletion_gap = p.deletion_gap_m >= 0.0 ? p.deletion_gap_m : p.installation_gap_m;
-        remove |= none_bonded & (gap - initial_gap > deletion_gap);
+        remove |= none_bonded & (gap - initial_gap > deletion_opening_m(p));
     }
 
     // Scatter the lanes that stayed intact; hand back the others untouched.

@@ -56,6 +56,7 @@ std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
         joints_.add(i, j, types[k], p.radius_multiplier * std::min(ri, rj), p.effective_modulus_pa / (ri + rj), g0,
                     normal, sigma_c, cohesion, tan_phi);
     }
+    if (p.element_origin == ElementOrigin::Random) randomise_element_origins(joints_, p.seed);  // stress-free: always turns
     joint_counts_.installed = n;
     joint_counts_.bonded = bonded;
     joint_counts_.gapped = gapped;
@@ -274,6 +275,11 @@ void Simulation::compute_joint_forces(double dt) {
         k = static_cast<std::size_t>(static_cast<const std::uint8_t*>(next) - flags);
         joint_delete_[k] = 0;  // so that a deleted joint is not found again
         if (!joints_.active[k]) continue;
+        if (joint_params_.deletion_rule == DeletionRule::Pfc) {
+            // PFC deletes a contact only once its balls are beyond the detection proximity (0 after bonding).
+            const std::uint32_t i = joints_.ball1[k], j = joints_.ball2[k];
+            if (norm(balls_.position[j] - balls_.position[i]) <= balls_.radius[i] + balls_.radius[j]) continue;
+        }
         joints_.active[k] = 0;
         joints_.force[k] = {};
         joints_.moment2[k] = {};

@@ -14,6 +14,12 @@
 namespace crushlab {
 namespace {
 
+// The normal stiffness of a ball–wall contact: the linear model's deformability with L = r, and the
+// wall's own E* where it has one.
+double wall_normal_stiffness(const LinearParams& p, const Wall& w, double r) {
+    return w.effective_modulus_pa > 0.0 ? std::numbers::pi * r * w.effective_modulus_pa : linear_normal_stiffness(p, r, r);
+}
+
 using Clock = std::chrono::steady_clock;
 
 // How many groups of contacts ahead the step fetches the partner balls' records.
@@ -171,7 +177,7 @@ double Simulation::critical_time_step_s() const {
                 Vec3 nrm;
                 if (!ball_wall_gap(walls_[wall_contacts_.wall[k]], balls_.position[i], r, gap, nrm) || gap >= 0.0)
                     continue;
-                const double kn = linear_normal_stiffness(p, r, r);
+                const double kn = wall_normal_stiffness(p, walls_[wall_contacts_.wall[k]], r);
                 const double ks = kn / p.stiffness_ratio;
                 kt += std::max(kn, ks);
                 kr += ks * (r + gap) * (r + gap);
@@ -314,7 +320,7 @@ void Simulation::compute_wall_forces() {
         const Vec3 vrel = b.velocity[i] + cross(b.spin[i], xc - b.position[i]) - w.velocity_m_per_s;
         const Vec3 step_disp = vrel * dt;
         ContactKinematics kin{n, overlap, step_disp - n * dot(step_disp, n), b.spin[i] * (0.5 * dt)};
-        const double kn = linear_normal_stiffness(p, r, r);
+        const double kn = wall_normal_stiffness(p, w, r);
         const double mu = w.friction >= 0.0 ? w.friction : p.friction;
         const Vec3 old_n = wc.touching[k] ? wc.normal[k] : n;
         const LinearForce f = linear_force(kin, kn, p.stiffness_ratio, mu, old_n, wc.shear_force[k]);

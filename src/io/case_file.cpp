@@ -38,6 +38,12 @@ void read_linear(TableReader r, LinearParams& p) {
 
 }  // namespace
 
+void read_joint_run_choices(TableReader& r, FlatJointParams& p) {
+    p.deletion_rule = r.string_or("deletion_rule", "gap", {"gap", "pfc"}) == "pfc" ? DeletionRule::Pfc : DeletionRule::Gap;
+    p.element_origin =
+        r.string_or("element_origin", "global", {"global", "random"}) == "random" ? ElementOrigin::Random : ElementOrigin::Global;
+}
+
 FlatJointParams read_flat_joint_table(TableReader r) {
     FlatJointParams p;
     p.effective_modulus_pa = r.number("effective_modulus_pa", Range::positive());
@@ -60,6 +66,7 @@ FlatJointParams read_flat_joint_table(TableReader r) {
     p.gap_std_m = r.number_or("gap_std_m", 0.0, Range::non_negative());
     p.deletion_gap_m = r.number_or("deletion_gap_m", p.installation_gap_m, Range::non_negative());
     p.seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+    read_joint_run_choices(r, p);
     r.finish();
     return p;
 }
@@ -154,6 +161,7 @@ Wall read_wall(TableReader r) {
     w.velocity_m_per_s = r.vec3_or("velocity_m_per_s", {});
     w.stress_free_start = r.boolean_or("stress_free_start", false);
     w.friction = r.number_or("friction", -1.0, Range::non_negative());
+    w.effective_modulus_pa = r.number_or("effective_modulus_pa", -1.0, Range::positive());
     r.finish();
     return w;
 }

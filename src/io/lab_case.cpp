@@ -11,6 +11,7 @@
 namespace crushlab {
 
 GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::string& import_path);  // genesis_case.cpp
+void read_joint_run_choices(TableReader& r, FlatJointParams& p);  // case_file.cpp
 
 bool is_lab_case_text(const std::string& text) {
     return text.rfind("[test]", 0) == 0 || text.find("\n[test]") != std::string::npos;
@@ -34,14 +35,20 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     s.stop_fraction = r.number_or("stop_fraction", ball_plane ? 0.3 : 0.8, {0.0, 1.0, true, true});
     s.max_travel_fraction = r.number_or("max_travel_fraction", 0.1, {0.0, 1.0, true, false});
     s.platen_friction = r.number_or("platen_friction", 0.0, Range::non_negative());
+    s.platen_modulus_pa = r.number_or("platen_modulus_pa", 0.0, Range::positive());
     s.sample_every_steps = static_cast<std::uint64_t>(r.integer_or("sample_every_steps", 20, 1, 1'000'000));
     if (ball_plane) {
         s.split_mass_fraction = r.number_or("split_mass_fraction", 0.1, {0.0, 0.5, true, false});
         s.split_travel_fraction = r.number_or("split_travel_fraction", 2.0, Range::non_negative());
         s.force_levels_n = r.numbers_or("force_levels_n", {2015.7, 4089.2, 6186.2}, Range::positive());
         s.peak_fractions = r.numbers_or("peak_fractions", {0.288, 0.585, 0.885}, {0.0, 1.0, true, false});
+        s.hertz_young_modulus_pa = r.number_or("hertz_young_modulus_pa", 0.0, Range::positive());
+        s.hertz_poisson_ratio = r.number_or("hertz_poisson_ratio", 0.0, Range::half_open(0.0, 0.5));
+        s.cone_joint_fraction = r.number_or("cone_joint_fraction", s.cone_joint_fraction, {0.0, 1.0, true, false});
+        s.cone_max_mass_share = r.number_or("cone_max_mass_share", s.cone_max_mass_share, {0.0, 1.0, true, false});
     } else {
-        for (const char* key : {"split_mass_fraction", "split_travel_fraction", "force_levels_n", "peak_fractions"})
+        for (const char* key : {"split_mass_fraction", "split_travel_fraction", "force_levels_n", "peak_fractions",
+                                "hertz_young_modulus_pa", "hertz_poisson_ratio", "cone_joint_fraction", "cone_max_mass_share"})
             if (r.has(key)) r.fail(key, r.node(key), "applies to the ball_plane test only");
     }
     std::string specimen = r.string_or("specimen_file", "");
@@ -83,15 +90,20 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
             o.bond_tensile_strength_pa = get("bond_tensile_strength_pa", Range::non_negative());
             o.bond_cohesion_pa = get("bond_cohesion_pa", Range::non_negative());
             o.bond_friction_angle_deg = get("bond_friction_angle_deg", Range::half_open(0.0, 90.0));
+            FlatJointParams choices;
+            read_joint_run_choices(m, choices);
+            c.deletion_rule = choices.deletion_rule;
+            c.element_origin = choices.element_origin;
             for (auto&& [k, v] : *fj)
                 if (!m.has(std::string(k.str())) || !(k.str() == "effective_modulus_pa" || k.str() == "stiffness_ratio" ||
                                                        k.str() == "friction" || k.str() == "bond_tensile_strength_pa" ||
-                                                       k.str() == "bond_cohesion_pa" || k.str() == "bond_friction_angle_deg"))
+                                                       k.str() == "bond_cohesion_pa" || k.str() == "bond_friction_angle_deg" ||
+                                                       k.str() == "deletion_rule" || k.str() == "element_origin"))
                     throw InputError(path, static_cast<int>(v.source().begin.line), "flat_joint." + std::string(k.str()),
                                      "cannot be given with test.specimen_file: beside a specimen file, [flat_joint] may "
                                      "only override the material (effective_modulus_pa, stiffness_ratio, friction, "
-                                     "bond_tensile_strength_pa, bond_cohesion_pa, bond_friction_angle_deg); the joint "
-                                     "geometry is the specimen's");
+                                     "bond_tensile_strength_pa, bond_cohesion_pa, bond_friction_angle_deg) and the run's "
+                                     "choices (deletion_rule, element_origin); the joint geometry is the specimen's");
         }
         std::filesystem::path p(specimen);
         if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
@@ -99,6 +111,8 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     } else {
         if (!has_genesis) top.fail("genesis", nullptr, "is required unless test.specimen_file names a specimen (.clb)");
         c.genesis = read_genesis_tables(top, path, import);
+        c.deletion_rule = c.genesis->flat_joint.deletion_rule;
+        c.element_origin = c.genesis->flat_joint.element_origin;
     }
     top.finish();
     if (c.genesis) {

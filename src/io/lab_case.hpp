@@ -32,6 +32,8 @@ struct LabCase {
     std::string specimen_file;         ///< a .clb to load (resolved against the case's folder), or empty
     std::optional<GenesisSpec> genesis;  ///< else: the specimen is built (once, then cached) from this
     MaterialOverride material;         ///< with specimen_file: replaces the stored material's values
+    DeletionRule deletion_rule = DeletionRule::Gap;        ///< [flat_joint] deletion_rule (not stored in specimens)
+    ElementOrigin element_origin = ElementOrigin::Global;  ///< [flat_joint] element_origin (idem)
     bool vtk = true;                   ///< ball snapshots at the stages and at the end
     bool plots = true;                 ///< the PNGs of tools/plot_lab.py when the run ends (if matplotlib is there)
     double checkpoint_every_s = 300.0;  ///< wall time between checkpoints [s]; 0: none (but on a signal)

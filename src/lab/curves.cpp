@@ -19,13 +19,18 @@ std::optional<std::size_t> first_index_at_or_above(const std::vector<double>& y,
     return std::nullopt;
 }
 
-std::optional<double> first_crossing(const std::vector<double>& x, const std::vector<double>& y, double level,
-                                     std::size_t last) {
+std::optional<double> value_at_first_crossing(const std::vector<double>& y, double level, std::size_t last,
+                                              const std::vector<double>& v) {
     const auto i = first_index_at_or_above(y, level, last);
     if (!i) return std::nullopt;
-    if (*i == 0 || y[*i] == y[*i - 1]) return x[*i];
+    if (*i == 0 || y[*i] == y[*i - 1]) return v[*i];
     const double t = (level - y[*i - 1]) / (y[*i] - y[*i - 1]);
-    return x[*i - 1] + t * (x[*i] - x[*i - 1]);
+    return v[*i - 1] + t * (v[*i] - v[*i - 1]);
+}
+
+std::optional<double> first_crossing(const std::vector<double>& x, const std::vector<double>& y, double level,
+                                     std::size_t last) {
+    return value_at_first_crossing(y, level, last, x);
 }
 
 std::optional<double> slope_in_band(const std::vector<double>& x, const std::vector<double>& y,
@@ -57,11 +62,14 @@ UcsAnalysis analyse_ucs(const std::vector<double>& axial_strain, const std::vect
     const std::size_t p = peak_index(stress_pa);
     a.ucs_pa = stress_pa[p];
     a.axial_strain_at_peak = axial_strain[p];
-    if (const auto e50 = first_crossing(axial_strain, stress_pa, 0.5 * a.ucs_pa, p); e50 && *e50 > 0.0)
+    const auto e50 = first_crossing(axial_strain, stress_pa, 0.5 * a.ucs_pa, p);
+    if (e50 && *e50 > 0.0) {
         a.young_modulus_pa = 0.5 * a.ucs_pa / *e50;
+        a.poisson_ratio = value_at_first_crossing(stress_pa, 0.5 * a.ucs_pa, p, radial_strain).value_or(0.0) / *e50;
+    }
     const double lo = 0.25 * a.ucs_pa, hi = 0.5 * a.ucs_pa;
     a.young_modulus_tangent_pa = slope_in_band(axial_strain, stress_pa, stress_pa, lo, hi, p).value_or(0.0);
-    a.poisson_ratio = slope_in_band(axial_strain, radial_strain, stress_pa, lo, hi, p).value_or(0.0);
+    a.poisson_ratio_chord = slope_in_band(axial_strain, radial_strain, stress_pa, lo, hi, p).value_or(0.0);
     return a;
 }
 
@@ -79,6 +87,7 @@ BallPlaneAnalysis analyse_ball_plane(const std::vector<double>& displacement_m, 
     a.displacement_at_peak_m = displacement_m[p];
     const double f = a.peak_force_n;
     a.stiffness_n_per_m = slope_in_band(displacement_m, force_n, force_n, 0.3 * f, 0.8 * f, p).value_or(0.0);
+    if (a.displacement_at_peak_m > 0.0) a.secant_stiffness_n_per_m = f / a.displacement_at_peak_m;
     a.initial_stiffness_n_per_m = slope_in_band(displacement_m, force_n, force_n, 0.0, 0.3 * f, p).value_or(0.0);
     if (!crack_forces_n.empty()) a.first_crack_force_n = crack_forces_n.front();
     const double peak_step = sample_steps[p];
@@ -93,6 +102,12 @@ BallPlaneAnalysis analyse_ball_plane(const std::vector<double>& displacement_m, 
     a.crack_onset_1pct_force_n = onset(0.01);
     a.crack_onset_10pct_force_n = onset(0.10);
     return a;
+}
+
+double hertz_sphere_between_plates_n(double young_modulus_pa, double poisson_ratio, double diameter_m, double approach_m) {
+    if (!(approach_m > 0.0)) return 0.0;
+    return std::sqrt(2.0) / 3.0 * young_modulus_pa / (1.0 - poisson_ratio * poisson_ratio) * std::sqrt(0.5 * diameter_m) *
+           std::pow(approach_m, 1.5);
 }
 
 bool PostPeakRule::update(double value, bool cracked) {

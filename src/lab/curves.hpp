@@ -16,6 +16,9 @@ std::size_t peak_index(const std::vector<double>& y);
 /// two samples around the crossing; nullopt if y never reaches it there.
 std::optional<double> first_crossing(const std::vector<double>& x, const std::vector<double>& y, double level,
                                      std::size_t last);
+/// The value of `v` at that first crossing of y (interpolated with the same weights); nullopt if none.
+std::optional<double> value_at_first_crossing(const std::vector<double>& y, double level, std::size_t last,
+                                              const std::vector<double>& v);
 /// The sample index of that first crossing (the first point with y ≥ level); nullopt if none.
 std::optional<std::size_t> first_index_at_or_above(const std::vector<double>& y, double level, std::size_t last);
 
@@ -25,12 +28,16 @@ std::optional<double> slope_in_band(const std::vector<double>& x, const std::vec
                                     const std::vector<double>& key, double lo, double hi, std::size_t last);
 
 /// UCS results from the axial strain, axial stress and radial strain curves (same length, loading order).
+/// E and ν are secant values at 50 % of the peak (procedures of docs/lab-tests.md): σ_a/ε_a and ε_r/ε_a at the
+/// first point where σ_a reaches half the peak, strains from the start of loading; the 25–50 % chords are
+/// secondary figures.
 struct UcsAnalysis {
     double ucs_pa = 0;                   ///< peak axial stress
     double axial_strain_at_peak = 0;
     double young_modulus_pa = 0;         ///< secant at 50 % of the peak stress (before the peak)
     double young_modulus_tangent_pa = 0; ///< least-squares slope over 25–50 % of the peak stress
-    double poisson_ratio = 0;            ///< dε_r/dε_a over 25–50 % of the peak stress
+    double poisson_ratio = 0;            ///< secant ε_r/ε_a at 50 % of the peak stress
+    double poisson_ratio_chord = 0;      ///< dε_r/dε_a over 25–50 % of the peak stress
 };
 /// Signs: axial strain and stress compression-positive, radial strain extension-positive, so that
 /// ν = −Δε_r/Δε_a of the usual tension-positive convention is the plain slope dε_r/dε_a here.
@@ -46,6 +53,7 @@ struct BallPlaneAnalysis {
     double peak_force_n = 0;
     double displacement_at_peak_m = 0;
     double stiffness_n_per_m = 0;          ///< least squares over 30–80 % of the peak force (before it)
+    double secant_stiffness_n_per_m = 0;   ///< peak force / displacement at the peak
     double initial_stiffness_n_per_m = 0;  ///< least squares below 30 % of the peak force (before it)
     double first_crack_force_n = 0;        ///< load at the first break (0: none)
     double crack_onset_1pct_force_n = 0;   ///< load when the crack count reached 1 % of its value at the peak
@@ -57,6 +65,10 @@ struct BallPlaneAnalysis {
 BallPlaneAnalysis analyse_ball_plane(const std::vector<double>& displacement_m, const std::vector<double>& force_n,
                                      const std::vector<double>& sample_steps, const std::vector<double>& crack_steps,
                                      const std::vector<double>& crack_forces_n);
+
+/// The Hertz force of an elastic sphere of diameter D, Young's modulus E and Poisson's ratio ν pressed
+/// between two rigid plates at a plate approach δ (two contacts, each δ/2): F = (√2/3)·E/(1−ν²)·√(D/2)·δ^{3/2}.
+double hertz_sphere_between_plates_n(double young_modulus_pa, double poisson_ratio, double diameter_m, double approach_m);
 
 /// The post-peak stop rule: the run stops once the value has fallen below `fraction` of its largest
 /// value so far, counted only after the first crack (before that a dip is a wave, not a failure).

@@ -98,6 +98,7 @@ void LabTest::setup(Simulation& sim) {
     top.normal = axis_ * -1.0;
     top.velocity_m_per_s = axis_ * -(ball_plane ? speed_ : 0.5 * speed_);
     top.friction = spec_.platen_friction;
+    if (spec_.platen_modulus_pa > 0.0) top.effective_modulus_pa = spec_.platen_modulus_pa;
     Wall bottom = top;
     bottom.name = "bottom";
     bottom.point_m = axis_ * lo;
@@ -335,17 +336,19 @@ std::vector<std::pair<std::string, double>> LabTest::results() const {
     out.emplace_back("force_imbalance_to_peak", peak > 0 ? imbalance / peak : 0.0);
     switch (spec_.kind) {
         case LabTestKind::Ucs: {
-            const UcsAnalysis a = analyse_ucs(curve("axial_strain"), curve("stress_pa"), curve("radial_strain"));
-            const UcsAnalysis s = analyse_ucs(curve("axial_strain"), curve("stress_pa"), curve("radial_strain_surface"));
-            out.emplace_back("ucs_pa", a.ucs_pa);
-            out.emplace_back("young_modulus_pa", a.young_modulus_pa);
-            out.emplace_back("young_modulus_tangent_pa", a.young_modulus_tangent_pa);
-            out.emplace_back("poisson_ratio", a.poisson_ratio);
-            out.emplace_back("poisson_ratio_surface", s.poisson_ratio);
-            // The same from the spheres' own axial strain: the material without the platen contacts.
+            // E and ν: secant values at 50 % of the peak, both strains from the measurement spheres (PFC's
+            // material package); the platen-based and chord values are secondary figures.
             const UcsAnalysis l = analyse_ucs(curve("axial_strain_spheres"), curve("stress_pa"), curve("radial_strain"));
-            out.emplace_back("young_modulus_spheres_pa", l.young_modulus_pa);
-            out.emplace_back("poisson_ratio_spheres", l.poisson_ratio);
+            const UcsAnalysis a = analyse_ucs(curve("axial_strain"), curve("stress_pa"), curve("radial_strain"));
+            const UcsAnalysis s = analyse_ucs(curve("axial_strain_spheres"), curve("stress_pa"), curve("radial_strain_surface"));
+            out.emplace_back("ucs_pa", a.ucs_pa);
+            out.emplace_back("young_modulus_pa", l.young_modulus_pa);
+            out.emplace_back("poisson_ratio", l.poisson_ratio);
+            out.emplace_back("young_modulus_tangent_pa", l.young_modulus_tangent_pa);
+            out.emplace_back("poisson_ratio_chord", l.poisson_ratio_chord);
+            out.emplace_back("poisson_ratio_surface", s.poisson_ratio);
+            out.emplace_back("young_modulus_platens_pa", a.young_modulus_pa);
+            out.emplace_back("poisson_ratio_platens", a.poisson_ratio);
             out.emplace_back("axial_strain_at_peak", a.axial_strain_at_peak);
             out.emplace_back("peak_force_n", peak);
             break;
@@ -376,12 +379,21 @@ std::vector<std::pair<std::string, double>> LabTest::results() const {
                 analyse_ball_plane(curve("displacement_m"), force, curve("step"), crack_steps, crack_forces);
             out.emplace_back("peak_force_n", a.peak_force_n);
             out.emplace_back("stiffness_n_per_m", a.stiffness_n_per_m);
+            out.emplace_back("secant_stiffness_n_per_m", a.secant_stiffness_n_per_m);
             out.emplace_back("initial_stiffness_n_per_m", a.initial_stiffness_n_per_m);
             out.emplace_back("displacement_at_peak_m", a.displacement_at_peak_m);
             out.emplace_back("first_crack_force_n", a.first_crack_force_n);
             out.emplace_back("crack_onset_1pct_force_n", a.crack_onset_1pct_force_n);
             out.emplace_back("crack_onset_10pct_force_n", a.crack_onset_10pct_force_n);
             out.emplace_back("cracks_at_peak", static_cast<double>(a.cracks_at_peak));
+            if (spec_.hertz_young_modulus_pa > 0.0) {
+                // The elastic sphere of the material's own E and ν between rigid plates, at the same approach.
+                out.emplace_back("hertz_young_modulus_pa", spec_.hertz_young_modulus_pa);
+                out.emplace_back("hertz_poisson_ratio", spec_.hertz_poisson_ratio);
+                out.emplace_back("hertz_force_at_peak_displacement_n",
+                                 hertz_sphere_between_plates_n(spec_.hertz_young_modulus_pa, spec_.hertz_poisson_ratio,
+                                                               shape_.diameter_m, a.displacement_at_peak_m));
+            }
             break;
         }
     }

@@ -36,6 +36,11 @@ struct LabTestSpec {
     double split_travel_fraction = 2.0;     ///< ball–plane: at most this plate travel after the drop, × displacement at peak
     double max_travel_fraction = 0.1;       ///< stop when the closing displacement reaches this × the loaded size
     double platen_friction = 0.0;           ///< ball–platen friction coefficient
+    double platen_modulus_pa = 0.0;         ///< E* of the ball–platen contacts (k_n = π·r·E*); 0: the material's
+    double hertz_young_modulus_pa = 0.0;    ///< ball–plane: E of the Hertz comparison curve (0: none)
+    double hertz_poisson_ratio = 0.0;       ///< ball–plane: its ν
+    double cone_joint_fraction = 0.5;       ///< ball–plane, bonded cone: a ball joins keeping this share of its joints whole
+    double cone_max_mass_share = 0.2;       ///< ball–plane, bonded cone: a larger region has leaked into a half
     std::vector<double> force_levels_n;     ///< ball–plane: snapshot when the force first reaches each level
     std::vector<double> peak_fractions;     ///< ball–plane: stages reported at these fractions of the peak
     std::uint64_t sample_every_steps = 20;  ///< curve sampling interval [steps]

@@ -23,6 +23,7 @@ struct Wall {
     Vec3 velocity_m_per_s;            ///< prescribed translation velocity [m/s]
     bool stress_free_start = false;   ///< contacts present when the run starts begin at zero force
     double friction = -1.0;           ///< wall–ball friction coefficient; < 0: the linear model's μ
+    double effective_modulus_pa = -1.0;  ///< E* of its contacts, k_n = π·r·E* (L = r); < 0: the linear model's E*
 
     // Measured every step (written by the engine):
     Vec3 force_n;                     ///< total force the balls exert on the wall [N]

@@ -24,7 +24,8 @@ struct SqueezeResult {
 
 /// A bonded packing of the paper's balls with random velocities and spins, squeezed by the box's top wall;
 /// or, with expansion_per_s > 0, flung apart from its centre at that strain rate, without walls or damping.
-SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double expansion_per_s = 0.0) {
+SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double expansion_per_s = 0.0,
+                      DeletionRule rule = DeletionRule::Gap, ElementOrigin origin = ElementOrigin::Global) {
     double side = 0.0;
     const std::vector<BallSpec> packing = dense_packing(600, 1.0e-3, 1.6e-3, 0.37, 5, side);
     SimulationSettings s;
@@ -49,6 +50,8 @@ SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double 
     p.bonded_fraction = 0.9;
     p.gapped_fraction = 0.05;
     p.gap_mean_m = 0.01e-3;
+    p.deletion_rule = rule;
+    p.element_origin = origin;
     sim.settings().linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
     sim.install_flat_joints(p);
     SqueezeResult r;
@@ -111,6 +114,19 @@ TEST(IntactKernel, GivesTheReferenceBitsWhileBrokenJointsOpenAndAreDeleted) {
     ASSERT_GT(ref.deleted, 100u);
     EXPECT_GT(fast.unbonded_kernel_steps, 2000u * 100u);
     expect_same(fast, ref);
+}
+
+// The same with PFC's deletion rule (open and apart) and randomly turned element layouts: the kernel's
+// deletion flags go through the engine's proximity test exactly as the reference's do.
+TEST(IntactKernel, GivesTheReferenceBitsWithThePfcDeletionRuleAndRandomOrigins) {
+    set_thread_count(1);
+    const SqueezeResult ref = squeeze(true, 1, 3, 2000, 200.0, DeletionRule::Pfc, ElementOrigin::Random);
+    const SqueezeResult fast = squeeze(false, 1, 3, 2000, 200.0, DeletionRule::Pfc, ElementOrigin::Random);
+    const SqueezeResult global = squeeze(false, 1, 3, 2000, 200.0, DeletionRule::Pfc, ElementOrigin::Global);
+    ASSERT_GT(ref.deleted, 100u);
+    EXPECT_GT(fast.unbonded_kernel_steps, 2000u * 100u);
+    expect_same(fast, ref);
+    EXPECT_GT(differing(global.position, ref.position), 0u);  // the origin is a real choice: other bits
 }
 
 TEST(IntactKernel, GivesTheReferenceBitsForOtherLayoutsAndTwoThreads) {

@@ -165,6 +165,17 @@ std::size_t data_rows(const fs::path& p) {
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')) - 1;
 }
 
+/// Rows of a snapshot's joints CSV whose last column (active) is 1: the joints not deleted.
+std::size_t active_joint_rows(const fs::path& p) {
+    std::istringstream in(slurp(p));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "ball1_id,ball2_id,bonded_elements,elements,active");
+    std::size_t n = 0;
+    while (std::getline(in, line)) n += line.size() > 2 && line.compare(line.size() - 2, 2, ",1") == 0;
+    return n;
+}
+
 /// Every VTK series of a ball–plane run directory read by VTK itself (python3-vtk9) with the counts the
 /// run's own tables give; then `crushlab analyze` rebuilds the analysis outputs and summary objects it
 /// wrote, byte for byte, touching nothing else.
@@ -199,7 +210,7 @@ void expect_readable_vtk_and_reproducible_analysis(const fs::path& out) {
             } else if (series == "joints.pvd") {
                 EXPECT_EQ(points, balls) << file;
                 if (file == "joints_final.vtu") {
-                    EXPECT_EQ(cells, data_rows(out / "snapshots" / "joints_final.csv"));
+                    EXPECT_EQ(cells, active_joint_rows(out / "snapshots" / "joints_final.csv"));
                 }
                 EXPECT_NE(arrays.find("bonded_elements"), std::string::npos) << file;
             } else if (series == "cracks.pvd") {
@@ -219,9 +230,11 @@ void expect_readable_vtk_and_reproducible_analysis(const fs::path& out) {
     }
     // The analysis outputs and the run's summary, then again from the files alone.
     const std::string fragments = slurp(out / "fragments.csv"), history = slurp(out / "crack_history.csv");
-    const std::string cone = slurp(out / "cone_core.csv");
+    const std::string cone = slurp(out / "cone_core.csv"), bonded = slurp(out / "bonded_cone.csv");
     ASSERT_GT(history.size(), 50u);
     EXPECT_NE(summary.find("\"cone_core\""), std::string::npos);
+    EXPECT_NE(summary.find("\"bonded_cone\""), std::string::npos);
+    EXPECT_NE(summary.find("\"deletion_rule\": \"gap\""), std::string::npos);
     EXPECT_NE(summary.find("\"crack_statistics\""), std::string::npos);
     // The last crack_history row holds every crack of the run.
     const std::string last = history.substr(history.rfind('\n', history.size() - 2) + 1);
@@ -232,10 +245,11 @@ void expect_readable_vtk_and_reproducible_analysis(const fs::path& out) {
     fs::remove(out / "fragments.csv");
     fs::remove(out / "crack_history.csv");
     fs::remove(out / "cone_core.csv");
+    fs::remove(out / "bonded_cone.csv");
     {
         // A summary whose analysis objects are gone (everything else as the run wrote it).
         std::string stripped = summary;
-        for (const char* key : {"\"fragments\": {", "\"cone_core\": {"}) {
+        for (const char* key : {"\"fragments\": {", "\"cone_core\": {", "\"bonded_cone\": {"}) {
             const auto at = stripped.find(key);
             ASSERT_NE(at, std::string::npos) << key;
             stripped.replace(at + std::string(key).size() - 1, stripped.find('}', at) - (at + std::string(key).size() - 1) + 1, "{}");
@@ -247,6 +261,7 @@ void expect_readable_vtk_and_reproducible_analysis(const fs::path& out) {
     EXPECT_EQ(slurp(out / "fragments.csv"), fragments);
     EXPECT_EQ(slurp(out / "crack_history.csv"), history);
     EXPECT_EQ(slurp(out / "cone_core.csv"), cone);
+    EXPECT_EQ(slurp(out / "bonded_cone.csv"), bonded);
     EXPECT_EQ(slurp(out / "summary.json"), summary);
     fs::create_directories(out.parent_path() / "not_a_run");
     const Result refused = crushlab("analyze " + (out.parent_path() / "not_a_run").string(), out.parent_path());

@@ -79,6 +79,37 @@ TEST(LabCase, BesideASpecimenFileFlatJointOverridesTheMaterialOnly) {
     EXPECT_NE(error_of(head + "bond_friction_angle_deg = 90\n").find("flat_joint.bond_friction_angle_deg"), std::string::npos);
 }
 
+TEST(LabCase, TheRunsModellingChoicesAreKeysWithDefaultsAndLimits) {
+    const LabCase d = parse_lab_case("[test]\nkind = \"ball_plane\"\n" + kGenesis, "case.toml");
+    EXPECT_EQ(d.test.platen_modulus_pa, 0.0);  // the material's E*
+    EXPECT_EQ(d.deletion_rule, DeletionRule::Gap);
+    EXPECT_EQ(d.element_origin, ElementOrigin::Global);
+    EXPECT_EQ(d.test.cone_joint_fraction, 0.5);
+    EXPECT_EQ(d.test.cone_max_mass_share, 0.2);
+    std::string fj = kGenesis;
+    fj.replace(fj.find("[flat_joint]\n"), 13, "[flat_joint]\ndeletion_rule = \"pfc\"\nelement_origin = \"random\"\n");
+    const LabCase c = parse_lab_case("[test]\nkind = \"ball_plane\"\nplaten_modulus_pa = 3e9\nhertz_young_modulus_pa = 7.58e9\n"
+                                     "hertz_poisson_ratio = 0.29\ncone_joint_fraction = 0.6\n" + fj, "case.toml");
+    EXPECT_EQ(c.test.platen_modulus_pa, 3e9);
+    EXPECT_EQ(c.test.hertz_young_modulus_pa, 7.58e9);
+    EXPECT_EQ(c.test.cone_joint_fraction, 0.6);
+    EXPECT_EQ(c.deletion_rule, DeletionRule::Pfc);
+    EXPECT_EQ(c.element_origin, ElementOrigin::Random);
+    std::string bad = kGenesis;
+    bad.replace(bad.find("[flat_joint]\n"), 13, "[flat_joint]\ndeletion_rule = \"never\"\n");
+    const std::string e = error_of("[test]\nkind = \"ball_plane\"\n" + bad);
+    EXPECT_NE(e.find("flat_joint.deletion_rule"), std::string::npos) << e;
+    EXPECT_NE(e.find("pfc"), std::string::npos) << e;  // names what is allowed
+    EXPECT_NE(error_of("[test]\nkind = \"ball_plane\"\nplaten_modulus_pa = 0\n" + kGenesis).find("test.platen_modulus_pa"),
+              std::string::npos);
+    EXPECT_NE(error_of("[test]\nkind = \"ucs\"\ncone_joint_fraction = 0.5\n" + kGenesis).find("ball_plane test only"),
+              std::string::npos);
+    // Beside a specimen file the run's choices may be given with the material.
+    const LabCase s = parse_lab_case("[test]\nkind = \"ucs\"\nspecimen_file = \"s.clb\"\n[flat_joint]\ndeletion_rule = \"pfc\"\n",
+                                     "case.toml");
+    EXPECT_EQ(s.deletion_rule, DeletionRule::Pfc);
+}
+
 TEST(LabCase, ThePaperCasesCarryTable3) {
     for (const char* name : {"ucs", "brazilian", "ball_plane"}) {
         const LabCase c = load_lab_case(std::string(CRUSHLAB_SOURCE_DIR) + "/examples/gypsum/" + name + ".toml");
@@ -102,6 +133,10 @@ TEST(SpecimenCache, KeyFollowsTheGenesisInputsOnly) {
     const LabCase b = parse_lab_case("title = \"other\"\n[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.01\n" + kGenesis,
                                      "elsewhere/b.toml");
     EXPECT_EQ(genesis_key(*a.genesis), genesis_key(*b.genesis));  // test settings do not change the specimen
+    GenesisSpec choices = *a.genesis;  // nor do the run's joint choices (the specimen does not store them)
+    choices.flat_joint.deletion_rule = DeletionRule::Pfc;
+    choices.flat_joint.element_origin = ElementOrigin::Random;
+    EXPECT_EQ(genesis_key(*a.genesis), genesis_key(choices));
     GenesisSpec c = *a.genesis;
     c.seed = 4;
     EXPECT_NE(genesis_key(*a.genesis), genesis_key(c));

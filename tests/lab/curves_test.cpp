@@ -28,7 +28,7 @@ TEST(Curves, UcsOnAParabolicCurve) {
         const double e = 1.5 * ep * i / n;
         strain.push_back(e);
         stress.push_back(e <= ep ? E * e * (1 - e / (2 * ep)) : E * ep / 2 * (1 - 4 * (e - ep) / ep));
-        radial.push_back(0.27 * e);
+        radial.push_back(0.27 * e + 30.0 * e * e);  // lateral strain growing faster than linear
     }
     const UcsAnalysis a = analyse_ucs(strain, stress, radial);
     EXPECT_NEAR(a.ucs_pa, 20e6, 1.0);
@@ -39,7 +39,20 @@ TEST(Curves, UcsOnAParabolicCurve) {
     // fit a line whose slope is the derivative at the middle, E(1 − ε_m/ε_p).
     const double em = ep * (2 - std::sqrt(0.75) - std::sqrt(0.5)) / 2;
     EXPECT_NEAR(a.young_modulus_tangent_pa / (E * (1 - em / ep)), 1.0, 1e-4);
-    EXPECT_NEAR(a.poisson_ratio, 0.27, 1e-12);
+    // Secant ν at σ_p/2: ε_r(ε_50)/ε_50 = 0.27 + 30·ε_50; the chord over σ_p/4..σ_p/2 is the derivative at the
+    // band's middle, 0.27 + 60·ε_m.
+    const double e50 = ep * (1 - 1 / std::sqrt(2.0));
+    EXPECT_NEAR(a.poisson_ratio, 0.27 + 30.0 * e50, 1e-6);
+    EXPECT_NEAR(a.poisson_ratio_chord, 0.27 + 60.0 * em, 1e-5);
+}
+
+TEST(Curves, HertzSphereBetweenPlates) {
+    // Two sphere–plane contacts in series, each at δ/2: F = (4/3)·E/(1−ν²)·√R·(δ/2)^{3/2} (Johnson, Contact
+    // Mechanics, eq. 4.22 with a rigid plane).
+    const double E = 7.58e9, nu = 0.29, D = 0.05, delta = 4e-4;
+    const double single = 4.0 / 3.0 * E / (1 - nu * nu) * std::sqrt(D / 2) * std::pow(delta / 2, 1.5);
+    EXPECT_NEAR(hertz_sphere_between_plates_n(E, nu, D, delta) / single, 1.0, 1e-12);
+    EXPECT_EQ(hertz_sphere_between_plates_n(E, nu, D, 0.0), 0.0);
 }
 
 TEST(Curves, BrazilianTensileStrength) {
@@ -73,6 +86,8 @@ TEST(Curves, BallPlaneStagesAndOnset) {
     EXPECT_NEAR(a.peak_force_n, peak, 8e6 * 1.2 * dp / 2000);  // the peak sample lies within one step of it
     EXPECT_NEAR(a.stiffness_n_per_m / k2, 1.0, 1e-9);
     EXPECT_NEAR(a.initial_stiffness_n_per_m / k1, 1.0, 1e-9);
+    EXPECT_NEAR(a.secant_stiffness_n_per_m * a.displacement_at_peak_m, a.peak_force_n, 1e-9);
+    EXPECT_NEAR(a.secant_stiffness_n_per_m / (peak / dp), 1.0, 2e-3);  // the peak sample within a step of dp
     EXPECT_EQ(a.cracks_at_peak, 200u);
     EXPECT_DOUBLE_EQ(a.first_crack_force_n, 30.0);
     EXPECT_DOUBLE_EQ(a.crack_onset_1pct_force_n, 60.0);    // the 2nd of 200

@@ -45,6 +45,31 @@ TEST_P(Settling, OverlapIsWeightOverStiffness) {
     EXPECT_NEAR(sim.walls()[0].normal_force_n() / (m * g), 1.0, 1e-6);
 }
 
+TEST(SettlingOnAWallOfItsOwnModulus, OverlapIsWeightOverTheWallsStiffness) {
+    // A wall with its own E* (a lab test's platen_modulus_pa): k_n = π·R·E*_wall, whatever the balls' E*.
+    const double radius = 1e-3, density = 2650, wall_modulus = 3e6, g = 9.81;
+    SimulationSettings s;
+    s.linear = {1e6, 1.5, 0.5};
+    s.damping = 0.7;
+    s.gravity_m_per_s2 = {0, 0, -g};
+    Simulation sim(s);
+    BallSpec b;
+    b.id = 1;
+    b.radius_m = radius;
+    b.density_kg_per_m3 = density;
+    b.position_m = {0, 0, radius * 1.01};
+    sim.balls().add(b);
+    Wall w;
+    w.name = "floor";
+    w.normal = {0, 0, 1};
+    w.effective_modulus_pa = wall_modulus;
+    sim.add_wall(w);
+    sim.run(20000);
+    const double m = sim.balls().mass[0];
+    const double overlap = radius - sim.balls().position[0].z;
+    EXPECT_NEAR(overlap / (m * g / (std::numbers::pi * radius * wall_modulus)), 1.0, 1e-6);
+}
+
 INSTANTIATE_TEST_SUITE_P(Walls, Settling,
                          ::testing::Values(WallShape::Plane, WallShape::Rectangle, WallShape::Disk),
                          [](const auto& param_info) { return std::string(shape_name(param_info.param)); });
