@@ -10,6 +10,33 @@ namespace crushlab {
 
 namespace {
 
+// Grows a region from the balls touching the plate (within 1.05 radii) that pass `admit`, through the
+// whole-joint neighbours `next` into balls that pass it too; flags them in member and returns them in
+// order. `touching` counts the balls under the plate.
+template <class Admit>
+std::vector<std::uint32_t> grow_from_plate(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                                           const Vec3& plate_point, const Vec3& axis,
+                                           const std::vector<std::vector<std::uint32_t>>& next, Admit admit,
+                                           std::vector<std::uint8_t>& member, std::size_t& touching) {
+    std::vector<std::uint32_t> queue;
+    touching = 0;
+    for (std::size_t i = 0; i < position.size(); ++i)
+        if (dot(position[i] - plate_point, axis) <= 1.05 * radius[i]) {
+            ++touching;
+            if (admit(i)) {
+                member[i] = 1;
+                queue.push_back(static_cast<std::uint32_t>(i));
+            }
+        }
+    for (std::size_t q = 0; q < queue.size(); ++q)
+        for (std::uint32_t j : next[queue[q]])
+            if (!member[j] && admit(j)) {
+                member[j] = 1;
+                queue.push_back(j);
+            }
+    return queue;
+}
+
 // Measures the region `queue` (its members flagged in c.member): size, depth, rim and apex, boundary
 // cracks and relative velocity.
 void measure_region(ConeCore& c, const std::vector<std::uint32_t>& queue, const std::vector<Vec3>& position,
@@ -81,33 +108,18 @@ ConeCore find_cone_core(const ConeCoreInput& in) {
     }
     const double limit = in.velocity_fraction * speed;
     const auto moves_with_plate = [&](std::size_t i) { return norm(in.velocity_m_per_s[i] - in.plate_velocity_m_per_s) < limit; };
-    const auto height = [&](std::size_t i) { return dot(in.position_m[i] - in.plate_point_m, axis); };  // from the plate
-
     std::vector<std::vector<std::uint32_t>> next(n);
     for (const auto& [a, b] : in.intact_joints) {
         next[a].push_back(b);
         next[b].push_back(a);
     }
-    std::vector<std::uint32_t> queue;
     std::size_t touching = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        if (height(i) <= 1.05 * in.radius_m[i]) {
-            ++touching;
-            if (moves_with_plate(i)) {
-                c.member[i] = 1;
-                queue.push_back(static_cast<std::uint32_t>(i));
-            }
-        }
+    const std::vector<std::uint32_t> queue =
+        grow_from_plate(in.position_m, in.radius_m, in.plate_point_m, axis, next, moves_with_plate, c.member, touching);
     if (queue.empty()) {
         c.note = touching == 0 ? "no ball touches the plate" : "no ball under the plate moves with it";
         return c;
     }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-        for (std::uint32_t j : next[queue[q]])
-            if (!c.member[j] && moves_with_plate(j)) {
-                c.member[j] = 1;
-                queue.push_back(j);
-            }
     c.found = true;
     measure_region(c, queue, in.position_m, in.velocity_m_per_s, in.radius_m, in.cracks, in.plate_point_m, axis);
     return c;
@@ -134,16 +146,9 @@ ConeCore find_bonded_cone(const BondedConeInput& in) {
     const auto keeps = [&](std::size_t i) {
         return installed[i] > 0 && static_cast<double>(whole[i]) >= in.joint_fraction * static_cast<double>(installed[i]);
     };
-    std::vector<std::uint32_t> queue;
     std::size_t touching = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        if (dot(in.position_m[i] - in.plate_point_m, axis) <= 1.05 * in.radius_m[i]) {
-            ++touching;
-            if (keeps(i)) {
-                c.member[i] = 1;
-                queue.push_back(static_cast<std::uint32_t>(i));
-            }
-        }
+    const std::vector<std::uint32_t> queue =
+        grow_from_plate(in.position_m, in.radius_m, in.plate_point_m, axis, next, keeps, c.member, touching);
     if (queue.empty()) {
         char b[200];
         std::snprintf(b, sizeof b, "none of the %zu balls under the plate keeps %.0f %% of its joints whole (crushed)", touching,
@@ -151,12 +156,6 @@ ConeCore find_bonded_cone(const BondedConeInput& in) {
         c.note = touching == 0 ? "no ball touches the plate" : b;
         return c;
     }
-    for (std::size_t q = 0; q < queue.size(); ++q)
-        for (std::uint32_t j : next[queue[q]])
-            if (!c.member[j] && keeps(j)) {
-                c.member[j] = 1;
-                queue.push_back(j);
-            }
     measure_region(c, queue, in.position_m, in.velocity_m_per_s, in.radius_m, in.cracks, in.plate_point_m, axis);
     double mass = 0, region = 0, mean_d = 0;
     for (std::size_t i = 0; i < n; ++i) mass += in.mass_kg[i];

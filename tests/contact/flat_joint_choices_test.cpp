@@ -11,7 +11,6 @@
 namespace crushlab {
 namespace {
 
-using testing::kAllFixed;
 using testing::strong_joint;
 
 constexpr double kR = 1e-3, kOverlap = 2e-6, kSpeed = 0.01, kDt = 1e-8;
@@ -29,22 +28,8 @@ Deletion pull_apart(DeletionRule rule, double deletion_gap_m) {
     p.bond_tensile_strength_pa = 1.0;  // breaks in the first steps of opening
     p.deletion_rule = rule;
     p.deletion_gap_m = deletion_gap_m;
-    SimulationSettings s;
-    s.linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
-    s.fixed_time_step_s = kDt;
-    Simulation sim(s);
-    BallSpec a;
-    a.id = 1;
-    a.radius_m = kR;
-    a.density_kg_per_m3 = 2650;
-    a.fixed = kAllFixed;
-    BallSpec b = a;
-    b.id = 2;
-    b.position_m = {2 * kR - kOverlap, 0, 0};
-    b.velocity_m_per_s = {kSpeed, 0, 0};
-    sim.balls().add(a);
-    sim.balls().add(b);
-    sim.install_flat_joints(p);
+    Simulation sim = testing::joint_pair(p, kR, kR, kDt, -kOverlap);
+    sim.balls().velocity[1] = {kSpeed, 0, 0};  // prescribed: every component of both balls is fixed
     Deletion d;
     double opening = 0;
     for (int k = 0; k < 100000 && sim.joint_counts().deleted == 0; ++k) {

@@ -23,7 +23,8 @@ inline FlatJointParams strong_joint() {
 
 constexpr std::uint8_t kAllFixed = kFixVelocityX | kFixVelocityY | kFixVelocityZ | kFixSpinX | kFixSpinY | kFixSpinZ;
 
-inline Simulation joint_pair(const FlatJointParams& p, double r1 = 1e-3, double r2 = 1e-3, double dt = 1e-8) {
+/// gap_m: the balls' surface gap at installation (negative: they overlap).
+inline Simulation joint_pair(const FlatJointParams& p, double r1 = 1e-3, double r2 = 1e-3, double dt = 1e-8, double gap_m = 0.0) {
     set_thread_count(1);
     SimulationSettings s;
     s.linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
@@ -37,7 +38,7 @@ inline Simulation joint_pair(const FlatJointParams& p, double r1 = 1e-3, double 
     BallSpec b = a;
     b.id = 2;
     b.radius_m = r2;
-    b.position_m = {r1 + r2, 0, 0};
+    b.position_m = {r1 + r2 + gap_m, 0, 0};
     sim.balls().add(a);
     sim.balls().add(b);
     sim.install_flat_joints(p);

@@ -15,59 +15,51 @@ const char* shape_name(WallShape s) { return s == WallShape::Plane ? "plane" : s
 
 class Settling : public ::testing::TestWithParam<WallShape> {};
 
-TEST_P(Settling, OverlapIsWeightOverStiffness) {
-    const double radius = 1e-3, density = 2650, modulus = 1e6, g = 9.81;
+constexpr double kRadius = 1e-3, kModulus = 1e6, kG = 9.81;
+
+/// A ball dropped from just above the wall, after 20,000 damped steps.
+Simulation settled_on(const Wall& w) {
     SimulationSettings s;
-    s.linear = {modulus, 1.5, 0.5};
+    s.linear = {kModulus, 1.5, 0.5};
     s.damping = 0.7;
-    s.gravity_m_per_s2 = {0, 0, -g};
+    s.gravity_m_per_s2 = {0, 0, -kG};
     Simulation sim(s);
     BallSpec b;
     b.id = 1;
-    b.radius_m = radius;
-    b.density_kg_per_m3 = density;
-    b.position_m = {0.2e-3, -0.1e-3, radius * 1.01};  // dropped from just above the wall
+    b.radius_m = kRadius;
+    b.density_kg_per_m3 = 2650;
+    b.position_m = {0.2e-3, -0.1e-3, kRadius * 1.01};
     sim.balls().add(b);
+    sim.add_wall(w);
+    sim.run(20000);
+    return sim;
+}
+
+TEST_P(Settling, OverlapIsWeightOverStiffness) {
     Wall w;
     w.name = "floor";
     w.shape = GetParam();
     w.normal = {0, 0, 1};
     w.axis_u = {1, 0, 0};
     w.half_extent_u_m = w.half_extent_v_m = w.radius_m = 5e-3;
-    sim.add_wall(w);
-    sim.run(20000);
-
+    const Simulation sim = settled_on(w);
     const double m = sim.balls().mass[0];
-    const double kn = std::numbers::pi * radius * modulus;
-    const double expected = m * g / kn;
-    const double overlap = radius - sim.balls().position[0].z;
-    EXPECT_NEAR(overlap / expected, 1.0, 1e-6);
-    EXPECT_NEAR(sim.walls()[0].normal_force_n() / (m * g), 1.0, 1e-6);
+    const double kn = std::numbers::pi * kRadius * kModulus;
+    const double overlap = kRadius - sim.balls().position[0].z;
+    EXPECT_NEAR(overlap / (m * kG / kn), 1.0, 1e-6);
+    EXPECT_NEAR(sim.walls()[0].normal_force_n() / (m * kG), 1.0, 1e-6);
 }
 
 TEST(SettlingOnAWallOfItsOwnModulus, OverlapIsWeightOverTheWallsStiffness) {
     // A wall with its own E* (a lab test's platen_modulus_pa): k_n = π·R·E*_wall, whatever the balls' E*.
-    const double radius = 1e-3, density = 2650, wall_modulus = 3e6, g = 9.81;
-    SimulationSettings s;
-    s.linear = {1e6, 1.5, 0.5};
-    s.damping = 0.7;
-    s.gravity_m_per_s2 = {0, 0, -g};
-    Simulation sim(s);
-    BallSpec b;
-    b.id = 1;
-    b.radius_m = radius;
-    b.density_kg_per_m3 = density;
-    b.position_m = {0, 0, radius * 1.01};
-    sim.balls().add(b);
     Wall w;
     w.name = "floor";
     w.normal = {0, 0, 1};
-    w.effective_modulus_pa = wall_modulus;
-    sim.add_wall(w);
-    sim.run(20000);
+    w.effective_modulus_pa = 3 * kModulus;
+    const Simulation sim = settled_on(w);
     const double m = sim.balls().mass[0];
-    const double overlap = radius - sim.balls().position[0].z;
-    EXPECT_NEAR(overlap / (m * g / (std::numbers::pi * radius * wall_modulus)), 1.0, 1e-6);
+    const double overlap = kRadius - sim.balls().position[0].z;
+    EXPECT_NEAR(overlap / (m * kG / (std::numbers::pi * kRadius * w.effective_modulus_pa)), 1.0, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Walls, Settling,
