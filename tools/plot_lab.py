@@ -173,7 +173,8 @@ def sections(run, s):
             frag = int(r.get("fragment", -1) or -1) if label == "after failure" else -1
             colours.append(palette[frag % len(palette)] if 0 <= frag < 8 else "#d9d9d9")
             edges.append("black" if label == "after failure" and r["id"] in bonded else "white")
-        ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges, linewidths=0.2))
+        ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges,
+                                          linewidths=[0.9 if e == "black" else 0.2 for e in edges]))
         if label == "after failure" and bonded:
             bc = s["bonded_cone"]
             ax.text(0.02, 0.98, "bonded cone (black rims): %s, %d balls, %.1f x %.1f mm"
@@ -232,7 +233,8 @@ def velocity(run, s):
         edges.append("black" if r["id"] in bonded else "white")
         arrows.append((x, z, float(r["vx_m_per_s"]) - mean[0], float(r["vz_m_per_s"]) - mean[2]))
     fig, ax = plt.subplots(figsize=(6.4, 6.4), dpi=110)
-    ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges, linewidths=0.3))
+    ax.add_collection(PatchCollection(circles, facecolors=colours, edgecolors=edges,
+                                      linewidths=[0.9 if e == "black" else 0.2 for e in edges]))
     if arrows:
         q = ax.quiver([a[0] for a in arrows], [a[1] for a in arrows], [a[2] for a in arrows], [a[3] for a in arrows],
                       color="#333333", width=0.0025, angles="xy")
