@@ -68,6 +68,8 @@ public:
             toml::table material;
             for (const char* k : kMaterialKeys)
                 if (const toml::node* n = fj->get(k)) material.insert(k, *n);
+            for (const char* k : {"deletion_rule", "element_origin"})  // the base's run choices go along
+                if (const toml::node* n = fj->get(k)) material.insert(k, *n);
             b.insert_or_assign("flat_joint", material);
             b.get_as<toml::table>("test")->insert_or_assign("specimen_file", fs::absolute(specimen_path(test, t.seed)).string());
         }

@@ -383,6 +383,9 @@ TEST_F(CalibrateCli, AKilledCalibrationResumesToTheSameRunsTable) {
     const std::string cache = " --cache " + (dir_ / "cache").string();
     const auto whole = test::crushlab("calibrate " + f.string() + " --out " + (dir_ / "whole").string() + " --quiet" + cache, dir_);
     ASSERT_EQ(whole.status, 0) << whole.err;
+    // Each run's case carries the base case's run choices (the paper's Brazilian case: PFC's deletion rule).
+    EXPECT_NE(test::slurp(dir_ / "whole" / "runs" / "run01_seed1" / "brazilian.toml").find("deletion_rule = 'pfc'"), std::string::npos)
+        << test::slurp(dir_ / "whole" / "runs" / "run01_seed1" / "brazilian.toml");
 
     // Killed (SIGKILL: no chance to clean up) once a run is in runs.csv; its other runs get SIGTERM.
     const fs::path cut = dir_ / "cut";
