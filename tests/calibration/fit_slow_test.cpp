@@ -17,7 +17,8 @@ TEST(FitSlow, FitsTwoParametersOfSmallUcsSpecimensWithinABoundedNumberOfRuns) {
     const fs::path dir = fs::temp_directory_path() / "crushlab_fit_slow";
     fs::remove_all(dir);
     fs::create_directories(dir);
-    // The 8 x 16 mm cylinder with Table 3 gives about E 5.7 GPa and UCS 38 MPa; ask for softer and weaker.
+    // With Table 3 the 16 x 32 mm quick cylinder gives E 6.5 GPa (secant at 50 %, measurement spheres) and UCS
+    // 40 MPa; ask the 8 x 16 mm one for softer and weaker, within the design's E* levels.
     std::ofstream(dir / "fit.toml") << R"(title = "fit two parameters"
 [design]
 tests = ["ucs"]
@@ -31,7 +32,7 @@ levels = [6e9, 8e9, 10e9]
 key = "flat_joint.bond_cohesion_pa"
 levels = [18e6, 23e6, 28e6]
 [targets]
-young_modulus_pa = 4.6e9
+young_modulus_pa = 5.2e9
 ucs_pa = 33.0e6
 young_modulus_tolerance = 0.03
 ucs_tolerance = 0.03
@@ -47,7 +48,7 @@ confirm_seeds = [1]
     EXPECT_LE(j["simulations"].get<int>(), 12);
     const auto& e = j["responses"]["young_modulus_pa"];
     const auto& u = j["responses"]["ucs_pa"];
-    EXPECT_NEAR(e["seed_mean"].get<double>(), 4.6e9, 0.03 * 4.6e9);
+    EXPECT_NEAR(e["seed_mean"].get<double>(), 5.2e9, 0.03 * 5.2e9);
     EXPECT_NEAR(u["seed_mean"].get<double>(), 33.0e6, 0.03 * 33.0e6);
     // The material moved the way the physics says: softer joints for a softer rock, less cohesion for a weaker one.
     EXPECT_LT(j["parameters"]["flat_joint.effective_modulus_pa"]["fitted"].get<double>(), 8e9);
