@@ -172,6 +172,12 @@ ConeRegions cone_regions_from_files(const std::string& dir_name, const nlohmann:
                            read_crack_log((fs::path(dir_name) / "cracks.csv").string()), params);
 }
 
+std::vector<std::int32_t> cone_flags(const ConeRegions& cones) {
+    std::vector<std::int32_t> flags(cones.kinematic.member.size());
+    for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = cones.kinematic.member[i] | (cones.bonded.member[i] << 1);
+    return flags;
+}
+
 RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& summary, const BondedConeParams& params) {
     const fs::path dir(dir_name);
     RunAnalysis out;
@@ -234,9 +240,7 @@ RunAnalysis analyze_run_directory(const std::string& dir_name, nlohmann::json& s
     }
     const SnapshotState at_failure = load_snapshot_state(dir_name, "failure");
     const ConeRegions cones = cone_regions_of(dir_name, *failure, at_failure, cracks, params);
-    out.cone_core.resize(at_failure.balls.size());
-    for (std::size_t i = 0; i < out.cone_core.size(); ++i)
-        out.cone_core[i] = cones.kinematic.member[i] | (cones.bonded.member[i] << 1);
+    out.cone_core = cone_flags(cones);
     const auto write_members = [&](const ConeCore& cone, const char* file) {
         std::string csv = "id\n";
         for (std::size_t i = 0; i < cone.member.size(); ++i)

@@ -43,6 +43,8 @@ struct ConeRegions {
     ConeCore kinematic, bonded;
 };
 ConeRegions cone_regions_from_files(const std::string& dir, const nlohmann::json& snapshot, const BondedConeParams& params);
+/// Per ball: bit 0 in the kinematic core, bit 1 in the bonded cone (the VTK `cone_core` array).
+std::vector<std::int32_t> cone_flags(const ConeRegions& cones);
 
 struct RunAnalysis {
     std::vector<std::int32_t> ball_fragment;  ///< per ball of balls_final.csv (in its order)

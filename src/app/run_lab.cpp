@@ -208,9 +208,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         // Just after failure: the balls carry the cone-core flag (found from the files just written, as
         // `crushlab analyze` finds it).
         cracks.flush();
-        const ConeRegions cones = cone_regions_from_files(o.out_dir, snapshots.back(), cone_params);
-        std::vector<std::int32_t> flags(cones.kinematic.member.size());
-        for (std::size_t i = 0; i < flags.size(); ++i) flags[i] = cones.kinematic.member[i] | (cones.bonded.member[i] << 1);
+        const std::vector<std::int32_t> flags = cone_flags(cone_regions_from_files(o.out_dir, snapshots.back(), cone_params));
         write_snapshot_files(label, nullptr, &flags);
     };
 
