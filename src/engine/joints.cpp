@@ -56,7 +56,6 @@ std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
         joints_.add(i, j, types[k], p.radius_multiplier * std::min(ri, rj), p.effective_modulus_pa / (ri + rj), g0,
                     normal, sigma_c, cohesion, tan_phi);
     }
-    if (p.element_origin == ElementOrigin::Random) randomise_element_origins(joints_, p.seed);  // stress-free: always turns
     joint_counts_.installed = n;
     joint_counts_.bonded = bonded;
     joint_counts_.gapped = gapped;

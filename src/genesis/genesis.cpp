@@ -277,10 +277,7 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     // Bonding: every pair with gap ≤ g_i gets a stress-free flat joint; later contacts are frictional.
     sim.settings().linear.friction = s.flat_joint.friction;
     zero_velocities(sim);
-    // The specimen keeps the global element layout; a run that asks for a random origin turns it.
-    FlatJointParams bonding = s.flat_joint;
-    bonding.element_origin = ElementOrigin::Global;
-    const std::size_t joints = sim.install_flat_joints(bonding);
+    const std::size_t joints = sim.install_flat_joints(s.flat_joint);  // the global layout: a run turns it
     say("bonding", std::to_string(joints) + " flat joints");
     double residual = 0.0;
     if (!imported) {

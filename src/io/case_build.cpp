@@ -17,7 +17,11 @@ Simulation build_simulation(const CaseConfig& c) {
         for (const BallSpec& b : cloud) sim.balls().add(b);
     }
     for (const Wall& w : c.walls) sim.add_wall(w);
-    if (c.flat_joint) sim.install_flat_joints(*c.flat_joint);
+    if (c.flat_joint) {
+        sim.install_flat_joints(*c.flat_joint);
+        // Installed stress-free, so the layout always turns (element_origin is the run's, as in lab runs).
+        if (c.flat_joint->element_origin == ElementOrigin::Random) randomise_element_origins(sim.joints(), c.flat_joint->seed);
+    }
     return sim;
 }
 

@@ -54,6 +54,7 @@ SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double 
     p.element_origin = origin;
     sim.settings().linear = {p.effective_modulus_pa, p.stiffness_ratio, p.friction};
     sim.install_flat_joints(p);
+    if (origin == ElementOrigin::Random) randomise_element_origins(sim.joints(), p.seed);
     SqueezeResult r;
     for (int k = 0; k < steps; ++k) {
         sim.step();
