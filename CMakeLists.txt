@@ -102,6 +102,7 @@ add_library(crushlab_lib
   src/app/analyze.cpp
   src/app/run_case.cpp
   src/app/run_lab.cpp
+  src/app/run_profile.cpp
   src/app/paper.cpp
   ${_embed_cpp}
   src/app/bench.cpp

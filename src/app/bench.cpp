@@ -8,6 +8,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "app/run_profile.hpp"
 #include "core/kernel_isa.hpp"
 #include "core/parallel.hpp"
 #include "engine/simulation.hpp"
@@ -200,7 +201,6 @@ nlohmann::json run_bench(const BenchOptions& o) {
         contact_steps += sim.touching_contacts();
     }
     const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-    const StageTimes after = sim.stage_times();
 
     std::size_t ball_pairs = 0;
     for (std::uint8_t t : sim.ball_contacts().touching) ball_pairs += t;
@@ -236,13 +236,7 @@ nlohmann::json run_bench(const BenchOptions& o) {
     j["bytes_per_ball"] = static_cast<double>(sim.memory_bytes()) / n;
     j["time_step_s"] = sim.time_step_s();
     j["neighbour_rebuilds"] = sim.neighbour_rebuilds();
-    j["stages_s"] = {{"neighbours", after.neighbours - before.neighbours},
-                     {"contact_forces", after.contacts - before.contacts},
-                     {"joints", after.joints - before.joints},
-                     {"walls", after.walls - before.walls},
-                     {"gather", after.gather - before.gather},
-                     {"integrate", after.integrate - before.integrate},
-                     {"observers", 0.0}};
+    j["stages_s"] = stage_times_json(sim.stage_times() - before);
     return j;
 }
 

@@ -9,6 +9,7 @@
 
 #include "app/analyze.hpp"
 #include "app/checkpoint.hpp"
+#include "app/run_profile.hpp"
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -104,6 +105,9 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     StreamPosition history_at, cracks_at;
     std::vector<std::pair<double, std::string>> series;
     double wall_before_s = 0.0;
+    // Where the time goes: the stretches before this process (from the checkpoint), and the totals when
+    // the load last rose to a new peak (the split between the phases before and after the peak).
+    RunProfile profile_before, profile_at_peak;
     if (resuming) {
         read_checkpoint(o.out_dir, c.text_hash, "lab", c.path, [&](BinaryReader& r) {
             history_at = r.get<StreamPosition>();
@@ -114,6 +118,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
             sim.load_state(r);
             test.load_state(r);
+            profile_before = r.get<RunProfile>();
+            profile_at_peak = r.get<RunProfile>();
         });
         if (o.progress)
             std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
@@ -218,6 +224,25 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                      c.path.c_str(), sim.balls().size(), sim.joints().size(), test.closing_speed_m_per_s(), thread_count());
     const auto start = std::chrono::steady_clock::now();
     auto elapsed_s = [&] { return wall_before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    // This process's share of the profile: the engine's totals since it started and the runner's own times.
+    const RunProfile engine_start = engine_totals(sim);
+    const std::uint64_t active_start = [&] {
+        std::uint64_t n = 0;
+        for (std::uint8_t a : sim.joints().active) n += a;
+        return n;
+    }();
+    RunProfile runner;  // the runner's times, ball-steps and joint-steps of this process
+    auto profile_now = [&] {
+        RunProfile p = engine_totals(sim) - engine_start;
+        p.control_s = runner.control_s, p.crack_log_s = runner.crack_log_s, p.history_s = runner.history_s;
+        p.snapshots_s = runner.snapshots_s, p.checkpoints_s = runner.checkpoints_s;
+        p.ball_steps = runner.ball_steps, p.joint_steps = runner.joint_steps;
+        p.wall_s = elapsed_s() - wall_before_s;
+        p += profile_before;
+        return p;
+    };
+    using ProfileClock = std::chrono::steady_clock;
+    auto seconds_since = [](ProfileClock::time_point t0) { return std::chrono::duration<double>(ProfileClock::now() - t0).count(); };
     auto write_checkpoint = [&] {
         BinaryWriter w;
         w.put(history.position());
@@ -228,6 +253,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
         sim.save_state(w);
         test.save_state(w);
+        w.put(profile_now());
+        w.put(profile_at_peak);
         write_checkpoint_file(checkpoint_path.string(), c.text_hash, "lab", w);
     };
     auto write_status = [&](const std::string& status, const std::string& reason) {
@@ -244,24 +271,49 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     SignalGuard signals;
     CheckpointSchedule schedule(c.checkpoint_every_s, c.checkpoint_every_steps);
+    const std::uint64_t balls = sim.balls().size();
+    double peak_seen = test.peak_force_n();
     try {
         while (!test.done()) {
+            const auto t0 = ProfileClock::now();
+            const double engine0 = sim.stage_times().total();
+            runner.joint_steps += active_start - (sim.joint_counts().deleted - engine_start.deletions);
             test.step(sim);
+            runner.ball_steps += balls;
+            auto t1 = ProfileClock::now();
+            runner.control_s += std::chrono::duration<double>(t1 - t0).count() - (sim.stage_times().total() - engine0);
             if (!sim.step_cracks().empty()) {
                 const auto [force, travel] = test.current_load(sim);
                 cracks.write(sim.step_cracks(), CrackLoad{force, travel});
+                runner.crack_log_s += seconds_since(t1);
             }
-            if (test.sampled()) history.row(test.sample());
-            if (const auto label = test.snapshot_request(); label && *label != "final") snapshot(*label);
+            if (test.sampled()) {
+                t1 = ProfileClock::now();
+                history.row(test.sample());
+                runner.history_s += seconds_since(t1);
+                if (test.peak_force_n() > peak_seen) {
+                    peak_seen = test.peak_force_n();
+                    profile_at_peak = profile_now();
+                }
+            }
+            if (const auto label = test.snapshot_request(); label && *label != "final") {
+                t1 = ProfileClock::now();
+                snapshot(*label);
+                runner.snapshots_s += seconds_since(t1);
+            }
+            t1 = ProfileClock::now();
             progress.update(-1.0, sim.step_count(), false, test.describe());
             if (const int sig = SignalGuard::pending(); sig != 0) {
                 write_checkpoint();
                 write_status("interrupted", sig == SIGINT ? "SIGINT" : "SIGTERM");
                 throw RunInterrupted(sig, sim.step_count());
             }
+            runner.control_s += seconds_since(t1);
             if (schedule.due(sim.step_count())) {
+                t1 = ProfileClock::now();
                 write_checkpoint();
                 schedule.written();
+                runner.checkpoints_s += seconds_since(t1);
             }
         }
     } catch (const RunInterrupted&) {
@@ -281,6 +333,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     cracks.flush();
     // The final state: recorded always (the analysis reads it back), then analysed, then written with each
     // ball's fragment and cone-core flag.
+    const RunProfile profile = profile_now();
+    const auto finish_start = ProfileClock::now();
     record_snapshot("final");
     write_state_csv("final", nullptr, nullptr);
     const double wall_s = elapsed_s();
@@ -331,6 +385,12 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     // The final balls with their fragment; the cone core is marked in the failure snapshot it was found in.
     write_balls_csv((dir / "snapshots" / "balls_final.csv").string(), sim.balls(), &analysis.ball_fragment);
     if (c.vtk) write_snapshot_files("final", &analysis.ball_fragment, nullptr);
+    // Where the time went: before the peak (to the last sample that raised it), after it, and the finish
+    // (the final state, the breakage analysis and the final snapshot; the plots come after the summary).
+    j["profile"] = {{"to_peak", profile_json(profile_at_peak)},
+                    {"after_peak", profile_json(profile - profile_at_peak)},
+                    {"whole", profile_json(profile)},
+                    {"finish_s", seconds_since(finish_start)}};
     j["outputs"]["crack_history"] = "crack_history.csv";
     if (!analysis.cone_core.empty()) j["outputs"]["cone_core"] = "cone_core.csv";
     if (c.vtk) {

@@ -251,6 +251,8 @@ void Simulation::compute_joint_forces(double dt) {
     for (std::uint64_t n_part : intact_parts) intact_joint_steps_ += n_part;
     for (std::uint64_t n_part : unbonded_parts) unbonded_kernel_joint_steps_ += n_part;
     joint_counts_.slip_work_j += slip;
+    const auto t1 = std::chrono::steady_clock::now();
+    times_.joints += std::chrono::duration<double>(t1 - t0).count();
     // Merge the events in (joint, element) order: the same log for any thread count.
     for (const auto& v : thread_cracks_) step_cracks_.insert(step_cracks_.end(), v.begin(), v.end());
     std::sort(step_cracks_.begin(), step_cracks_.end(), [](const CrackEvent& x, const CrackEvent& y) {
@@ -265,7 +267,7 @@ void Simulation::compute_joint_forces(double dt) {
     }
     // Deletions (serial, in joint order): the pair falls back to the linear model from the next step. It
     // joins the contact table at once, out of touch (the neighbour list stays as it is: the pair is now
-    // on it, and the time step, which counts an overlapping joined pair's linear stiffness, stays safe).
+    // on it; its linear stiffness enters the time step once the pair touches, as any contact's does).
     std::vector<BallPair> freed;
     const std::uint8_t* flags = joint_delete_.data();  // 0 or 1: the next 1 found by memchr (most steps none)
     for (std::size_t k = 0; k < m; ++k) {
@@ -290,7 +292,7 @@ void Simulation::compute_joint_forces(double dt) {
         contacts_.insert(freed, balls_.id);
         adjacency_.build(contacts_, balls_.size());
     }
-    times_.joints += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    times_.joint_events += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 }
 
 double Simulation::joint_energy_j() const {

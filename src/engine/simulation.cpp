@@ -83,12 +83,16 @@ double Simulation::skin() const {
 
 void Simulation::step() {
     update_neighbours_if_needed();
+    const auto t0 = Clock::now();
     const double dt = time_step_s();
+    times_.time_step += seconds_since(t0);
     if (std::find(stress_free_pending_.begin(), stress_free_pending_.end(), 1) != stress_free_pending_.end()) {
         set_wall_references(true);  // walls added stress-free start from the overlaps present now
         std::fill(stress_free_pending_.begin(), stress_free_pending_.end(), 0);
     }
+    const auto t1 = Clock::now();
     pack_ball_records();
+    times_.pack += seconds_since(t1);
     compute_contact_forces();
     compute_joint_forces(dt);
     compute_wall_forces();
@@ -196,9 +200,9 @@ double Simulation::critical_time_step_s() const {
                 const double lever = r + 0.5 * gap;
                 kt += std::max(kn, ks) * area;
                 kr += kn * area * rj * rj / 4.0 + ks * area * rj * rj / 2.0 + ks * area * lever * lever;
-                // An overlapping joined pair also counts the linear contact's stiffness, as any overlapping
-                // pair does (the contact table leaves joined pairs out): a bound, not the law in force.
-                ball_ball(joints_.ball1[k], joints_.ball2[k], self, kt, kr);
+                // Only the joint's law acts on a joined pair (the contact table leaves it out), overlapping or
+                // not: its linear stiffness is not counted. A deleted joint's pair is out of touch when it
+                // enters the contact table, and is counted like any other pair once it touches.
             }
         // A ball without contacts is given one nominal contact with a like ball.
         const double kn_nominal = linear_normal_stiffness(p, r, 2.0 * r);

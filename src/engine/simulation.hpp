@@ -29,9 +29,20 @@ struct SimulationSettings {
                                             ///< (tests of the linear and integration kernels)
 };
 
-/// Time spent in each stage of the step [s], accumulated.
+/// Time spent in each stage of the step [s], accumulated. joints: the joint kernels; joint_events: the
+/// serial part after them (the step's cracks in order, deletions, freed pairs into the contact table).
 struct StageTimes {
-    double neighbours = 0, contacts = 0, joints = 0, walls = 0, gather = 0, integrate = 0;
+    double neighbours = 0, time_step = 0, pack = 0, contacts = 0, joints = 0, joint_events = 0, walls = 0, gather = 0,
+           integrate = 0;
+    /// The sum of every stage.
+    double total() const {
+        return neighbours + time_step + pack + contacts + joints + joint_events + walls + gather + integrate;
+    }
+    StageTimes operator-(const StageTimes& o) const {
+        return {neighbours - o.neighbours, time_step - o.time_step, pack - o.pack, contacts - o.contacts,
+                joints - o.joints, joint_events - o.joint_events, walls - o.walls, gather - o.gather,
+                integrate - o.integrate};
+    }
 };
 
 /// Running totals of the flat joints.

@@ -107,6 +107,8 @@ public:
     std::vector<LabStage> stages() const;
     const std::vector<LabCrack>& cracks() const { return cracks_; }
     double closing_speed_m_per_s() const { return speed_; }
+    /// The largest load force sampled so far [N].
+    double peak_force_n() const { return peak_; }
     LabTestKind kind() const { return spec_.kind; }
 
 private:

@@ -2,6 +2,7 @@
 // rigid motion of a preloaded pair (§2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -69,6 +70,28 @@ TEST(FlatJointStiffness, TwistingIsKsTimesSumOfAreaTimesCentroidRadiusSquared) {
 
 /// Components of v in the frame (e0, e1, e2).
 Vec3 in_frame(const Vec3& v, const Vec3 frame[3]) { return {dot(v, frame[0]), dot(v, frame[1]), dot(v, frame[2])}; }
+
+TEST(FlatJointTimeStep, CountsAnOverlappingJoinedPairByItsJointOnly) {
+    // flat-joint.md, "Time step": k_n·A for translation and k_n·πR̄⁴/4 + k_s·πR̄⁴/2 + k_s·A·ℓ² for rotation,
+    // with no linear-contact stiffness although the balls overlap; a ball's bound is never below one
+    // nominal contact with a like ball (linear k_n = π·r·E*/2, k_s = k_n/κ*).
+    constexpr double overlap = 2e-5;
+    Simulation sim = joint_pair(strong_joint(), kR1, kR2, kDt, -overlap);
+    sim.step();
+    const FlatJointParams p = strong_joint();
+    const double area = kPi * kR2 * kR2, kn = kn_per_area(), ks = kn / p.stiffness_ratio;
+    double expected = 1e300;
+    for (double r : {kR1, kR2}) {
+        const double mass = 2650.0 * 4.0 / 3.0 * kPi * r * r * r, inertia = 0.4 * mass * r * r;
+        const double lever = r - 0.5 * overlap;
+        const double nominal_kn = kPi * r * p.effective_modulus_pa / 2.0, nominal_ks = nominal_kn / p.stiffness_ratio;
+        const double kt = std::max(kn * area, nominal_kn);
+        const double kr = std::max(kn * area * kR2 * kR2 / 4.0 + ks * area * kR2 * kR2 / 2.0 + ks * area * lever * lever,
+                                   nominal_ks * r * r);
+        expected = std::min({expected, std::sqrt(mass / kt), std::sqrt(inertia / kr)});
+    }
+    EXPECT_NEAR(sim.critical_time_step_s() / expected, 1.0, 1e-12);
+}
 
 TEST(FlatJointObjectivity, PreloadedPairTurnedAndTranslatedRigidlyKeepsItsState) {
     Simulation sim = joint_pair(strong_joint(), kR1, kR2, kDt);

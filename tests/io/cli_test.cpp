@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include "io/run_directory.hpp"
 #include "support/command.hpp"
@@ -362,6 +363,31 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
             EXPECT_TRUE(slurp(dir_ / run / file) == want) << run << "/" << file << " differs";
         }
     EXPECT_NE(slurp(dir_ / "I" / "summary.json").find("\"status\": \"complete\""), std::string::npos);
+    // The time profile covers the whole run, across the kill: its counts are the straight run's, its phases
+    // add up to the run, and every active joint is counted once a step.
+    const auto a = nlohmann::json::parse(slurp(dir_ / "A" / "summary.json"));
+    const auto k = nlohmann::json::parse(slurp(dir_ / "K" / "summary.json"));
+    const auto& pa = a["profile"];
+    EXPECT_EQ(pa["whole"]["steps"], a["steps"]);
+    EXPECT_EQ(pa["to_peak"]["steps"].get<std::uint64_t>() + pa["after_peak"]["steps"].get<std::uint64_t>(), a["steps"].get<std::uint64_t>());
+    EXPECT_GT(pa["to_peak"]["steps"].get<std::uint64_t>(), 0u);
+    EXPECT_EQ(k["profile"]["whole"]["steps"], a["steps"]);
+    EXPECT_EQ(k["profile"]["to_peak"]["steps"], pa["to_peak"]["steps"]);
+    for (const char* count : {"all", "intact_kernel", "unbonded_kernel", "reference"})
+        EXPECT_EQ(k["profile"]["whole"]["joint_steps"][count], pa["whole"]["joint_steps"][count]) << count;
+    const auto joints = a["joints"].get<std::uint64_t>(), steps = a["steps"].get<std::uint64_t>();
+    const auto deleted = pa["whole"]["deletions"].get<std::uint64_t>();
+    EXPECT_GT(deleted, 0u);
+    EXPECT_EQ(pa["whole"]["cracks"].get<std::uint64_t>(),
+              a["cracks"]["tension"].get<std::uint64_t>() + a["cracks"]["shear"].get<std::uint64_t>());
+    const auto joint_steps = pa["whole"]["joint_steps"]["all"].get<std::uint64_t>();
+    EXPECT_LT(joint_steps, joints * steps);
+    EXPECT_GT(joint_steps, (joints - deleted) * steps);
+    for (const auto& [stage, seconds] : pa["whole"]["seconds"].items())
+        if (stage != "unaccounted") {
+            EXPECT_GE(seconds.get<double>(), 0.0) << stage;
+        }
+    EXPECT_GT(pa["whole"]["seconds"]["joints"].get<double>(), 0.0);
     // A checkpoint of another case text is refused (exit 2) with what to do.
     EXPECT_EQ(stop_after_first_checkpoint("X", "INT"), 130);
     std::ofstream(c, std::ios::app) << "# edited\n";
