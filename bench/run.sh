@@ -7,6 +7,8 @@
 #     deck's set-up, bench/peers/lammps_granular_bench.in), at 1 and 2 threads, and LAMMPS gran/hooke/history on
 #     the very same balls (1 core, 2 MPI ranks) in the same run when `lmp` is installed; and linear contacts on a
 #     dense random packing of 30,000 balls in a box (linear-box);
+#   - a window of a lab run that breaks (lab-window): the quick ball-plane case bench/cases/ball_plane_quick.toml,
+#     steps 30,001-40,000 (over its peak, with walls, cracks and deletions; the first 30,000 untimed), 1 and 2 threads;
 #   - flat joints on the 50 mm ball-plane sphere when a specimen file is given (--specimen);
 #   - the peer packing on 1 thread with the intact-joint kernel's AVX2 and SSE2 instances (peer-v3,
 #     peer-base), where this CPU runs them;
@@ -72,6 +74,8 @@ for r in $(seq "$repeat"); do
   for t in 1 2; do bench peer --model flat_joint --packing "$work/cylinder_30087.xyzr" --steps "$steps" --threads "$t"; done
   for t in 1 2; do bench linear --model linear --packing "$work/cylinder_30087.xyzr" --frozen-shell 2.4e-3 --steps "$steps" --threads "$t"; done
   for t in 1 2; do bench linear-box --model linear --balls 30000 --steps "$steps" --threads "$t"; done
+  # A window of a lab run that breaks: the quick ball-plane test over its peak (walls, cracks, deletions).
+  for t in 1 2; do bench lab-window --lab bench/cases/ball_plane_quick.toml --warmup-steps 30000 --steps 10000 --threads "$t"; done
   [ -n "$specimen" ] && bench specimen --model flat_joint --specimen "$specimen" --steps "$steps" --threads 2
   # The intact-joint kernel's narrower instances (AVX2, SSE2) on the same packing, where the CPU runs them.
   for isa in v3 base; do

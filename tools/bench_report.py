@@ -57,7 +57,14 @@ def main():
             ratio = ours["ball_steps_per_second"] / yade["ball_steps_per_second"]
             md.append(f"| flat joint ≥ 10 × Yade JCFpm, {t} thread(s) ({ours['joints_per_ball'] * ours['balls']:.0f} joints "
                       f"against {yade['joints']} bonds) | {ratio:.2f} × | {'met' if ratio >= 10 else 'missed'} |")
-    for model, s in (("flat_joint", "peer"), ("linear", "linear")):
+    for t in (1, 2):
+        lab, yade = best(timed, set="lab-window", threads=t), best(timed, set="yade", threads=t)
+        if lab and yade:
+            ratio = lab["ball_steps_per_second"] / yade["ball_steps_per_second"]
+            md.append(f"| lab window (quick ball-plane over its peak, {lab['window']['cracks']} cracks, "
+                      f"{lab['window']['deletions']} deletions) ≥ 10 × Yade JCFpm's bench rate, {t} thread(s) | "
+                      f"{ratio:.2f} × | {'met' if ratio >= 10 else 'missed'} |")
+    for model, s in (("flat_joint", "peer"), ("linear", "linear"), ("lab window", "lab-window")):
         one, two = best(timed, set=s, threads=1), best(timed, set=s, threads=2)
         if one and two:
             ratio = two["ball_steps_per_second"] / one["ball_steps_per_second"]

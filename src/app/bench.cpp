@@ -8,6 +8,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "app/run_lab.hpp"
 #include "app/run_profile.hpp"
 #include "core/kernel_isa.hpp"
 #include "core/parallel.hpp"
@@ -19,6 +20,9 @@
 namespace crushlab {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
 
 // The paper's balls: diameters uniform in [1.0, 1.6] mm, packed densely in a box.
 constexpr double kDiameterMin = 1.0e-3, kDiameterMax = 1.6e-3;
@@ -178,8 +182,62 @@ Simulation bonded_bench(const BenchOptions& o) {
 
 }  // namespace
 
+namespace {
+
+/// The window [warm-up, warm-up + steps) of a lab case's run: what a lab run costs where joints break.
+nlohmann::json run_lab_bench(const BenchOptions& o) {
+    const LabCase c = load_lab_case(o.lab_case);
+    const auto setup_start = Clock::now();
+    LabRig rig(c, o.cache_dir, false);
+    Simulation& sim = rig.sim;
+    for (std::uint64_t s = 0; s < o.warmup_steps && !rig.test.done(); ++s) rig.test.step(sim);
+    const double setup_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
+    const double peak_before = rig.test.peak_force_n();
+    const RunProfile before = engine_totals(sim);
+    std::uint64_t joint_steps = 0, steps = 0;
+    std::uint64_t active = 0;
+    for (std::uint8_t a : sim.joints().active) active += a;
+    const auto start = Clock::now();
+    for (; steps < o.steps && !rig.test.done(); ++steps) {
+        joint_steps += active - (sim.joint_counts().deleted - before.deletions);
+        rig.test.step(sim);
+    }
+    const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (steps < o.steps)
+        throw InputError(o.lab_case, 0, "--steps", "the test ended at step " + std::to_string(sim.step_count()) +
+                                                       ", inside the window: give fewer warm-up or timed steps");
+    RunProfile window = engine_totals(sim) - before;
+    window.wall_s = wall_s;
+    window.ball_steps = steps * sim.balls().size();
+    window.joint_steps = joint_steps;
+    window.control_s = wall_s - window.engine.total();  // the test's own work, whatever the stages leave
+    nlohmann::json j;
+    j["model"] = "lab";
+    j["case"] = o.lab_case;
+    j["test"] = lab_test_name(c.test.kind);
+    j["kernel_isa"] = isa_name(simd_kernel_isa());
+    j["balls"] = sim.balls().size();
+    j["joints"] = sim.joints().size();
+    j["warmup_steps"] = o.warmup_steps;
+    j["steps"] = steps;
+    j["threads"] = thread_count();
+    j["wall_s"] = wall_s;
+    j["setup_s"] = setup_s;
+    j["ball_steps_per_second"] = static_cast<double>(window.ball_steps) / wall_s;
+    j["joint_steps_per_second"] = static_cast<double>(joint_steps) / wall_s;
+    j["joints_per_ball"] = static_cast<double>(joint_steps) / static_cast<double>(window.ball_steps);
+    j["time_step_s"] = sim.time_step_s();
+    j["stages_s"] = stage_times_json(window.engine);
+    j["stages_s"]["test_control"] = window.control_s;
+    j["window"] = profile_json(window);
+    j["peak_force_n"] = {{"before_window", peak_before}, {"after_window", rig.test.peak_force_n()}};
+    j["bytes_per_ball"] = static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.balls().size());
+    return j;
+}
+
+}  // namespace
+
 nlohmann::json run_bench(const BenchOptions& o) {
-    using Clock = std::chrono::steady_clock;
     set_thread_count(o.threads);
     const KernelIsa widest = simd_kernel_isa();
     if (!o.kernel_isa.empty()) {
@@ -187,6 +245,11 @@ nlohmann::json run_bench(const BenchOptions& o) {
                               : o.kernel_isa == "v3" ? KernelIsa::X86_64_V3 : KernelIsa::Base;
         if (!set_simd_kernel_isa(isa))
             throw InputError(o.kernel_isa, 0, "--kernel-isa", "this CPU or build has no such kernel instance (base always runs)");
+    }
+    if (!o.lab_case.empty()) {
+        nlohmann::json j = run_lab_bench(o);
+        set_simd_kernel_isa(widest);
+        return j;
     }
     const auto setup_start = Clock::now();
     Simulation sim = o.model == "flat_joint" ? bonded_bench(o) : linear_bench(o);

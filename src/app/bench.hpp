@@ -20,9 +20,14 @@ struct BenchOptions {
     std::string kernel_isa;        ///< the intact-joint kernel's instruction set ("base", "v3", "v4"); empty: the widest
     double frozen_shell_m = 0.0;   ///< linear with a packing: > 0 freezes the balls this close to its bounding cylinder
     std::string write_packing;     ///< not empty: the balls as built (before any enlargement) go to this "x y z r" file
+    std::string lab_case;          ///< not empty: a lab-test case; its run's steps warmup_steps+1 … +steps are timed
+    std::uint64_t warmup_steps = 0;  ///< lab: the run's steps before the window (untimed)
+    std::string cache_dir;         ///< lab: specimen cache override ("" = default)
 };
 
-/// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements.
+/// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements. With
+/// a lab case: composes its run as `crushlab run` does, runs the warm-up steps, then times a window of the
+/// test with its walls, breakage and deletions (the stage table, cracks and deletions in the window).
 nlohmann::json run_bench(const BenchOptions& options);
 
 }  // namespace crushlab

@@ -85,6 +85,11 @@ int main(int argc, char** argv) {
     bench->add_option("--write-packing", bench_options.write_packing,
                       "Also write the balls benchmarked as 'x y z r' lines [m] to this file (to step them again with "
                       "--packing, or in another code)");
+    bench->add_option("--lab", bench_options.lab_case,
+                      "Time a window of this lab-test case's run (its walls, breakage and deletions) instead of a packing")
+        ->check(CLI::ExistingFile);
+    bench->add_option("--warmup-steps", bench_options.warmup_steps, "--lab: the run's steps before the timed window (untimed)");
+    bench->add_option("--cache", bench_options.cache_dir, "--lab: specimen cache folder");
     bench->add_option("--kernel-isa", bench_options.kernel_isa,
                       "Instruction set of the intact-joint kernel (default: the widest this CPU has)")
         ->check(CLI::IsMember({"base", "v3", "v4"}));
@@ -221,7 +226,11 @@ int main(int argc, char** argv) {
                 throw InputError("", 0, "", "--frozen-shell needs --model linear and --packing (it freezes a packing's shell)");
             if (!bench_options.specimen.empty() && !bench_options.packing.empty())
                 throw InputError("", 0, "", "--specimen and --packing: give one of them");
-            if (bench_options.specimen.empty() && bench_options.packing.empty())
+            if (!bench_options.lab_case.empty() && (!bench_options.specimen.empty() || !bench_options.packing.empty()))
+                throw InputError("", 0, "", "--lab, --specimen and --packing: give one of them");
+            if (bench_options.warmup_steps > 0 && bench_options.lab_case.empty())
+                throw InputError("", 0, "", "--warmup-steps needs --lab (only a lab window has warm-up steps)");
+            if (bench_options.specimen.empty() && bench_options.packing.empty() && bench_options.lab_case.empty())
                 std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
             std::cout << run_bench(bench_options).dump(2) << std::endl;
         }

@@ -49,6 +49,58 @@ Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progr
     return s;
 }
 
+namespace {
+
+/// The specimen with the case's [flat_joint] material (the packing and the joints stay, and say so) and
+/// the run's own joint choices (a specimen file does not store them).
+Specimen prepared_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source,
+                           std::vector<MaterialChange>& changes) {
+    Specimen specimen = lab_specimen(c, cache_dir, progress, source);
+    if (c.material.any()) {
+        const FlatJointParams to = c.material.applied_to(specimen.material);
+        reassign_joint_material(specimen.joints, specimen.material, to);
+        const std::pair<const char*, double FlatJointParams::*> fields[] = {
+            {"effective_modulus_pa", &FlatJointParams::effective_modulus_pa}, {"stiffness_ratio", &FlatJointParams::stiffness_ratio},
+            {"friction", &FlatJointParams::friction}, {"bond_tensile_strength_pa", &FlatJointParams::bond_tensile_strength_pa},
+            {"bond_cohesion_pa", &FlatJointParams::bond_cohesion_pa}, {"bond_friction_angle_deg", &FlatJointParams::bond_friction_angle_deg}};
+        std::string said;
+        for (const auto& [key, field] : fields) {
+            if (specimen.material.*field == to.*field) continue;
+            changes.push_back({key, specimen.material.*field, to.*field});
+            char b[160];
+            std::snprintf(b, sizeof b, "%s%s %.6g -> %.6g", said.empty() ? "" : ", ", key, specimen.material.*field, to.*field);
+            said += b;
+        }
+        if (progress)
+            std::fprintf(stderr, "the case's [flat_joint] overrides the specimen's stored material%s%s (the linear contacts "
+                                 "follow the new E*, kappa*, mu)\n", said.empty() ? " (same values)" : ": ", said.c_str());
+        specimen.material = to;
+    }
+    specimen.material.deletion_rule = c.deletion_rule;
+    specimen.material.element_origin = c.element_origin;
+    if (c.element_origin == ElementOrigin::Random && !randomise_element_origins(specimen.joints, specimen.material.seed))
+        throw InputError(c.path, 0, "flat_joint.element_origin",
+                         "\"random\" needs stress-free joints, and the specimen's joints hold shear forces");
+    return specimen;
+}
+
+SimulationSettings lab_settings(const LabCase& c, const Specimen& specimen) {
+    SimulationSettings settings = c.settings;
+    settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
+    return settings;
+}
+
+}  // namespace
+
+LabRig::LabRig(const LabCase& c, const std::string& cache_dir, bool progress)
+    : specimen(prepared_specimen(c, cache_dir, progress, source, material_changes)),
+      sim(lab_settings(c, specimen)),
+      test(c.test, specimen.vessel) {
+    for (const BallSpec& b : specimen.balls) sim.balls().add(b);
+    sim.adopt_flat_joints(specimen.joints, specimen.material);
+    test.setup(sim);
+}
+
 nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     namespace fs = std::filesystem;
     const fs::path dir(o.out_dir);
@@ -60,44 +112,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     if (begin == RunStart::Complete) return nlohmann::json::parse(read_file((dir / "summary.json").string()));
     const bool resuming = begin == RunStart::Resume;
     set_thread_count(o.threads);
-    std::string source;
-    Specimen specimen = lab_specimen(c, o.cache_dir, o.progress, source);
+    LabRig rig(c, o.cache_dir, o.progress);
+    const Specimen& specimen = rig.specimen;
+    const std::string& source = rig.source;
+    Simulation& sim = rig.sim;
+    LabTest& test = rig.test;
     nlohmann::json material_override;
-    if (c.material.any()) {
-        // The case's [flat_joint] replaces the stored material; the packing and the joints stay (and say so).
-        const FlatJointParams to = c.material.applied_to(specimen.material);
-        reassign_joint_material(specimen.joints, specimen.material, to);
-        const std::pair<const char*, double FlatJointParams::*> fields[] = {
-            {"effective_modulus_pa", &FlatJointParams::effective_modulus_pa}, {"stiffness_ratio", &FlatJointParams::stiffness_ratio},
-            {"friction", &FlatJointParams::friction}, {"bond_tensile_strength_pa", &FlatJointParams::bond_tensile_strength_pa},
-            {"bond_cohesion_pa", &FlatJointParams::bond_cohesion_pa}, {"bond_friction_angle_deg", &FlatJointParams::bond_friction_angle_deg}};
-        std::string said;
-        for (const auto& [key, field] : fields) {
-            if (specimen.material.*field == to.*field) continue;
-            material_override[key] = {{"stored", specimen.material.*field}, {"used", to.*field}};
-            char b[160];
-            std::snprintf(b, sizeof b, "%s%s %.6g -> %.6g", said.empty() ? "" : ", ", key, specimen.material.*field, to.*field);
-            said += b;
-        }
-        if (o.progress)
-            std::fprintf(stderr, "the case's [flat_joint] overrides the specimen's stored material%s%s (the linear contacts "
-                                 "follow the new E*, kappa*, mu)\n", said.empty() ? " (same values)" : ": ", said.c_str());
-        specimen.material = to;
-    }
-
-    // The run's own joint choices (a specimen file does not store them).
-    specimen.material.deletion_rule = c.deletion_rule;
-    specimen.material.element_origin = c.element_origin;
-    if (c.element_origin == ElementOrigin::Random && !randomise_element_origins(specimen.joints, specimen.material.seed))
-        throw InputError(c.path, 0, "flat_joint.element_origin",
-                         "\"random\" needs stress-free joints, and the specimen's joints hold shear forces");
-    SimulationSettings settings = c.settings;
-    settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
-    Simulation sim(settings);
-    for (const BallSpec& b : specimen.balls) sim.balls().add(b);
-    sim.adopt_flat_joints(specimen.joints, specimen.material);
-    LabTest test(c.test, specimen.vessel);
-    test.setup(sim);
+    for (const MaterialChange& m : rig.material_changes) material_override[m.key] = {{"stored", m.stored}, {"used", m.used}};
     const BondedConeParams cone_params{c.test.cone_joint_fraction, c.test.cone_max_mass_share};
 
     // A checkpoint: the streams' positions, the snapshots so far, the engine and the test.
@@ -351,7 +372,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["steps"] = sim.step_count();
     j["time_s"] = sim.time_s();
     j["time_step_s"] = sim.time_step_s();
-    j["damping"] = settings.damping;
+    j["damping"] = sim.settings().damping;
     // The modelling choices the paper does not state (docs/validation.md, the sensitivity study).
     j["choices"] = {{"platen_friction", c.test.platen_friction},
                     {"platen_modulus_pa", c.test.platen_modulus_pa > 0.0 ? c.test.platen_modulus_pa

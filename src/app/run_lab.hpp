@@ -4,10 +4,13 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "engine/simulation.hpp"
 #include "io/lab_case.hpp"
+#include "lab/lab_test.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
@@ -38,6 +41,23 @@ struct PhysicsFailure : std::runtime_error {
 /// Runs the case; returns the summary (also written to out_dir/summary.json). With ExistingRun::Resume
 /// and a complete summary already there, returns that summary without running.
 nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o);
+
+/// A stored material value the case's [flat_joint] replaced.
+struct MaterialChange {
+    std::string key;
+    double stored = 0, used = 0;
+};
+
+/// A lab case composed and ready to step: its specimen (with the case's material and the run's joint
+/// choices), the engine holding it and the test set up on it. The run and the lab benchmark start here.
+struct LabRig {
+    LabRig(const LabCase& c, const std::string& cache_dir, bool progress);
+    std::string source;                          ///< where the specimen came from
+    std::vector<MaterialChange> material_changes;
+    Specimen specimen;
+    Simulation sim;
+    LabTest test;
+};
 
 /// The specimen a lab case asks for (loaded, or built and cached), with where it came from.
 Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source);

@@ -119,6 +119,9 @@ TEST_F(Cli, MissingCaseFileAndBadOptionsExitTwo) {
     EXPECT_NE(option.err.find("--out"), std::string::npos) << option.err;
     const Result threads = crushlab("bench --threads -1", dir_);
     EXPECT_EQ(threads.status, 2);
+    const Result warmup = crushlab("bench --warmup-steps 10 --balls 300 --steps 5", dir_);
+    EXPECT_EQ(warmup.status, 2);
+    EXPECT_NE(warmup.err.find("--lab"), std::string::npos) << warmup.err;
 }
 
 const std::string kGenesis = std::string(R"([genesis]
@@ -388,6 +391,26 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
             EXPECT_GE(seconds.get<double>(), 0.0) << stage;
         }
     EXPECT_GT(pa["whole"]["seconds"]["joints"].get<double>(), 0.0);
+    // The lab benchmark composes the same run: a window over the peak breaks the very joints the run's crack
+    // log has in those steps (a crack of the run's k-th step is logged with step k − 1).
+    const std::uint64_t warmup = pa["to_peak"]["steps"].get<std::uint64_t>() - 100, window = 400;
+    ASSERT_LT(warmup + window, steps);
+    const Result lab = crushlab("bench --lab " + c.string() + " --cache " + (dir_ / "cache").string() + " --warmup-steps " +
+                                    std::to_string(warmup) + " --steps " + std::to_string(window) + " --threads 2", dir_);
+    ASSERT_EQ(lab.status, 0) << lab.err;
+    const auto bench = nlohmann::json::parse(lab.out);
+    std::uint64_t logged = 0;
+    std::istringstream log(slurp(dir_ / "A" / "cracks.csv"));
+    std::string line;
+    std::getline(log, line);  // header
+    while (std::getline(log, line)) {
+        const std::uint64_t step = std::stoull(line.substr(0, line.find(',')));
+        logged += step >= warmup && step < warmup + window;
+    }
+    EXPECT_GT(logged, 0u);
+    EXPECT_EQ(bench["window"]["cracks"].get<std::uint64_t>(), logged);
+    EXPECT_EQ(bench["steps"].get<std::uint64_t>(), window);
+    EXPECT_GT(bench["ball_steps_per_second"].get<double>(), 0.0);
     // A checkpoint of another case text is refused (exit 2) with what to do.
     EXPECT_EQ(stop_after_first_checkpoint("X", "INT"), 130);
     std::ofstream(c, std::ios::app) << "# edited\n";
