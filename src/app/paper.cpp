@@ -92,6 +92,30 @@ std::string paper_report(const nlohmann::json& s, const nlohmann::json& t, bool 
              format_duration(num(j, "wall_seconds")) + " | " + fmt("%.3g", num(j, "ball_steps_per_second")) + " | " +
              std::to_string(j["threads"].get<int>()) + " | " + j["stop_reason"].get<std::string>() + " |\n";
     }
+    // Where the time went (summary.json's profile; docs/manual.md): the two phases and the largest stages.
+    r += "\nWhere the time went (each run's `profile`; `tools/profile_table.py` prints every stage):\n\n"
+         "| run | to the peak | after the peak | joint kernels | gather | rest of the engine | runner (test, logs, snapshots, checkpoints) |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (const char* name : kTests) {
+        const nlohmann::json& j = s[name];
+        if (!j.contains("profile")) continue;
+        const nlohmann::json& p = j["profile"];
+        const nlohmann::json& w = p["whole"]["seconds"];
+        const double wall = p["whole"]["wall_s"].get<double>();
+        double engine = 0.0;
+        for (const char* k : {"neighbours", "time_step", "pack", "contact_forces", "joint_events", "walls", "integrate"})
+            engine += w[k].get<double>();
+        const double runner = w["test_control"].get<double>() + w["crack_log"].get<double>() + w["history"].get<double>() +
+                              w["snapshots"].get<double>() + w["checkpoints"].get<double>();
+        auto phase = [&](const char* ph) {
+            return format_duration(p[ph]["wall_s"].get<double>()) + " (" + fmt("%.3g", p[ph]["ball_steps_per_second"].get<double>()) +
+                   " ball-steps/s)";
+        };
+        auto share = [&](double x) { return wall > 0 ? fmt("%.0f %%", 100.0 * x / wall) : std::string("—"); };
+        r += std::string("| ") + name + " | " + phase("to_peak") + " | " + phase("after_peak") + " | " +
+             share(w["joints"].get<double>()) + " | " + share(w["gather"].get<double>()) + " | " + share(engine) + " | " +
+             share(runner) + " |\n";
+    }
     const std::string head = "| property | paper | crushlab | deviation |\n|---|---|---|---|\n";
     r += "\n## Table 4: against the paper's numerical material (PFC3D)\n\n" + head;
     r += row("UCS", t4["ucs_pa"], num(ucs, "ucs_pa"), 1e-6, "MPa");

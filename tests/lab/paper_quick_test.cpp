@@ -71,6 +71,9 @@ TEST(Paper, QuickRunWritesAReportWithEveryFieldFilled) {
     EXPECT_NE(report.find("QUICK RUN"), std::string::npos);
     EXPECT_NE(report.find("](ball_plane/plots/curve.png)"), std::string::npos);
     EXPECT_NE(report.find("Fragments at the end: "), std::string::npos);
+    EXPECT_NE(report.find("Where the time went"), std::string::npos);
+    for (const char* test : {"| ucs | ", "| brazilian | ", "| ball_plane | "})  // the run table's row and the time's
+        EXPECT_NE(report.find(test, report.find(test) + 1), std::string::npos) << test;
     for (const char* bad : {"nan", "inf"}) EXPECT_EQ(report.find(bad), std::string::npos) << bad;
     for (const char* name : {"UCS", "Young's modulus E", "Poisson's ratio ν", "tensile strength σ_t"}) {
         const auto cells = row_cells(report.substr(report.find("## Table 1")), name);
