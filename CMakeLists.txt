@@ -79,10 +79,11 @@ add_library(crushlab_lib
   src/io/genesis_case.cpp
   src/io/csv_writer.cpp
   src/io/crack_log.cpp
-  src/io/binary_archive.cpp
+  src/core/binary_archive.cpp
   src/io/specimen_file.cpp
   src/io/vtk_writer.cpp
   src/io/run_directory.cpp
+  src/io/calibration_files.cpp
   src/io/lab_case.cpp
   src/io/specimen_cache.cpp
   src/analysis/fragments.cpp

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/specimen_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,6 +4,7 @@ include(GoogleTest)
 # Default suite (label "default"); the slow tier has its own executable (label "slow").
 add_executable(crushlab_tests
   core/vec3_test.cpp
+  core/layers_test.cpp
   contact/flat_joint_geometry_test.cpp
   contact/flat_joint_test.cpp
   contact/flat_joint_choices_test.cpp

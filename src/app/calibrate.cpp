@@ -20,6 +20,7 @@
 #include "calibration/design.hpp"
 #include "calibration/runs_anova.hpp"
 #include "calibration/runs_table.hpp"
+#include "io/calibration_files.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {

@@ -17,6 +17,7 @@
 #include "app/paper.hpp"
 #include "calibration/design.hpp"
 #include "calibration/runs_table.hpp"
+#include "io/calibration_files.hpp"
 #include "core/error.hpp"
 #include "io/lab_case.hpp"
 #include "io/run_directory.hpp"

@@ -9,6 +9,7 @@
 
 #include "app/calibrate.hpp"
 #include "calibration/runs_table.hpp"
+#include "io/calibration_files.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab::calibration_detail {

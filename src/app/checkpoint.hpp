@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {

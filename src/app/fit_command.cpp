@@ -18,8 +18,9 @@
 #include "app/calibration_runner.hpp"
 #include "calibration/fit.hpp"
 #include "calibration/runs_table.hpp"
+#include "io/calibration_files.hpp"
 #include "core/error.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 

@@ -14,7 +14,7 @@
 #include "core/parallel.hpp"
 #include "io/case_build.hpp"
 #include "core/error.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/crack_log.hpp"
 #include "io/csv_writer.hpp"
 #include "io/run_directory.hpp"

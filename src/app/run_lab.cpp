@@ -13,7 +13,7 @@
 #include "app/progress.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/crack_log.hpp"
 #include "io/csv_writer.hpp"
 #include "io/specimen_cache.hpp"

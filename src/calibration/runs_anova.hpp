@@ -1,6 +1,6 @@
 #pragma once
 /// \file The ANOVA of a runs table: one table per response over every (run, seed) row, the seed-to-seed
-/// coefficient of variation, and the outputs of `crushlab anova` (CSV, Markdown, JSON for the plots).
+/// coefficient of variation (its files: io/calibration_files.hpp).
 #include <string>
 #include <vector>
 
@@ -20,9 +20,5 @@ struct RunsAnova {
 /// The balanced ANOVA of every response. Throws InputError (naming path and the missing runs) when a
 /// (run, seed) of the design is absent or not complete, or a run's levels differ between seeds.
 RunsAnova analyse_runs(const RunsTable& t, double alpha, const std::string& path);
-
-/// Writes anova_<response>.csv and .md per response, anova.md (all of them and the seed scatter) and
-/// anova.json (the tables, level means and values, critical F; read by tools/plot_calibration.py) into dir.
-void write_anova_outputs(const RunsAnova& a, const RunsTable& t, const std::string& dir);
 
 }  // namespace crushlab

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The table of calibration runs, runs.csv (docs/calibration.md §3): one row per run and seed,
+/// \file The table of calibration runs (its file, runs.csv: io/calibration_files.hpp; docs/calibration.md §3): one row per run and seed,
 /// `run, seed, status`, then per factor `<key>` (value) and `<key>_level` (1-based level), then the
 /// responses, then `wall_seconds`. Kept sorted by (run, seed).
 #include <cstdint>
@@ -31,13 +31,5 @@ struct RunsTable {
     /// The row of (run, seed), or nullptr.
     const RunsRow* find(int run, std::uint64_t seed) const;
 };
-
-/// Reads a runs table; the factors are the columns that have a `<key>_level` partner, the responses every
-/// other column but run, seed, status and wall_seconds. Throws InputError naming file, line and column.
-RunsTable read_runs_csv(const std::string& path);
-RunsTable parse_runs_csv(const std::string& text, const std::string& path);
-
-/// The table as CSV text (header and rows in the order held; doubles to 17 significant digits).
-std::string runs_csv_text(const RunsTable& t);
 
 }  // namespace crushlab

@@ -1,6 +1,6 @@
 // Simulation::save_state / load_state: the engine part of a checkpoint.
 #include "engine/simulation.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 
 namespace crushlab {
 namespace {

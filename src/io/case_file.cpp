@@ -1,6 +1,6 @@
 #include "io/case_file.hpp"
 
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 
 #include <fstream>
 #include <map>

@@ -1,6 +1,6 @@
 #include "io/lab_case.hpp"
 
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 
 #include <filesystem>
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {

@@ -16,7 +16,7 @@ inline constexpr std::uint32_t kSpecimenFormatVersion = 4;  // 3: no element mom
                                                             // 4: no element normal forces
 
 /// 64-bit FNV-1a hash of bytes (the file checksum and the specimen cache key).
-std::uint64_t fnv1a(const char* data, std::size_t n);  // defined in io/binary_archive.cpp
+std::uint64_t fnv1a(const char* data, std::size_t n);  // defined in core/binary_archive.cpp
 
 /// Serialises the specimen (bit-exact doubles) to the file's bytes.
 std::string specimen_bytes(const Specimen& s);

@@ -1,6 +1,6 @@
 #include "lab/lab_test.hpp"
 
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 
 #include <algorithm>
 #include <cmath>

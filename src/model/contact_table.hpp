@@ -2,12 +2,17 @@
 /// \file Persistent contact tables: flat arrays of contact state keyed by the ordered id pair, with the
 /// per-ball adjacency used to gather forces in a canonical order.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/vec3.hpp"
-#include "search/neighbour_search.hpp"
 
 namespace crushlab {
+
+/// A ball–ball candidate pair, as indices (first has the smaller id).
+using BallPair = std::pair<std::uint32_t, std::uint32_t>;
+/// A ball–wall candidate pair: (ball index, wall index).
+using WallPair = std::pair<std::uint32_t, std::uint32_t>;
 
 /// Ball–ball contacts (linear model), one entry per candidate pair of the neighbour list that no active flat
 /// joint holds (a joint's pair enters the table at the rebuild that follows the joint's deletion).

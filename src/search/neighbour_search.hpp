@@ -5,16 +5,12 @@
 #include <vector>
 
 #include "core/vec3.hpp"
+#include "model/contact_table.hpp"
 #include "model/wall.hpp"
 
 namespace crushlab {
 
 class BallStore;
-
-/// A ball–ball candidate pair, as indices (first has the smaller id).
-using BallPair = std::pair<std::uint32_t, std::uint32_t>;
-/// A ball–wall candidate pair: (ball index, wall index).
-using WallPair = std::pair<std::uint32_t, std::uint32_t>;
 
 /// All ball pairs whose surfaces are closer than skin_m (|x1 − x2| < R1 + R2 + skin), sorted by the
 /// ordered id pair (id of first, id of second) with id(first) < id(second). Uses a uniform cell grid of

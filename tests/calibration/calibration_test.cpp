@@ -17,6 +17,7 @@
 #include "calibration/fit.hpp"
 #include "calibration/runs_anova.hpp"
 #include "calibration/runs_table.hpp"
+#include "io/calibration_files.hpp"
 #include "core/error.hpp"
 #include "support/command.hpp"
 

@@ -1,4 +1,4 @@
-#include "io/binary_archive.hpp"
+#include "core/binary_archive.hpp"
 
 namespace crushlab {
 namespace {
