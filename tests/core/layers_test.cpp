@@ -11,16 +11,14 @@
 
 #include <unistd.h>
 
+#include "support/command.hpp"
+
 namespace {
+
+using crushlab::test::slurp;
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 /// The folders named in order on the docs' "Layers, bottom up:" paragraph.
 std::vector<std::string> layer_order(const fs::path& doc) {

@@ -13,16 +13,14 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "support/command.hpp"
+
 namespace {
+
+using crushlab::test::slurp;
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 /// The cells of the markdown table row that starts with "| name |".
 std::vector<std::string> row_cells(const std::string& report, const std::string& name) {
