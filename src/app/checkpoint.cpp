@@ -40,6 +40,19 @@ BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, 
     return r;
 }
 
+void put_series(BinaryWriter& w, const std::vector<std::pair<double, std::string>>& entries) {
+    w.put(static_cast<std::uint64_t>(entries.size()));
+    for (const auto& [t, f] : entries) w.put(t), w.put_string(f);
+}
+
+std::vector<std::pair<double, std::string>> get_series(BinaryReader& r) {
+    const auto n = r.get<std::uint64_t>();
+    r.expect_count(n, sizeof(double) + sizeof(std::uint64_t), "VTK series");  // a time and a name's length each
+    std::vector<std::pair<double, std::string>> entries(n);
+    for (auto& [t, f] : entries) t = r.get<double>(), f = r.string();
+    return entries;
+}
+
 RunStart check_run_directory(const std::string& out_dir, ExistingRun existing, bool progress) {
     namespace fs = std::filesystem;
     if (existing == ExistingRun::Replace || !fs::exists(out_dir) || fs::is_empty(out_dir)) return RunStart::Fresh;

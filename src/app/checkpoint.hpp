@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/binary_archive.hpp"
 #include "io/run_directory.hpp"
@@ -38,6 +40,11 @@ void prepare_fresh_run(const std::string& out_dir, ExistingRun existing);
 /// an InputError naming the checkpoint and saying to give --force.
 void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const std::string& kind, const std::string& case_path,
                      const std::function<void(BinaryReader&)>& read);
+
+/// A VTK series' entries (time, file) in a checkpoint: a count, then the entries. Reading validates the
+/// count against what the checkpoint holds (a damaged one is an InputError, exit 2).
+void put_series(BinaryWriter& w, const std::vector<std::pair<double, std::string>>& entries);
+std::vector<std::pair<double, std::string>> get_series(BinaryReader& r);
 
 /// Checkpoint cadence: every `every_s` of wall time (checked every 64 steps) and every `every_steps`.
 class CheckpointSchedule {

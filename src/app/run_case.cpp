@@ -136,8 +136,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
             cracks_at = r.get<StreamPosition>();
             wall_before_s = r.get<double>();
             snapshots = r.get<std::uint64_t>();
-            series.resize(r.get<std::uint64_t>() & 0xffffff);
-            for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
+            series = get_series(r);
             sim.load_state(r);
         });
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
@@ -168,8 +167,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         w.put(cracks ? cracks->position() : StreamPosition{});
         w.put(elapsed_s());
         w.put(snapshots);
-        w.put(static_cast<std::uint64_t>(pvd.entries().size()));
-        for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
+        put_series(w, pvd.entries());
         sim.save_state(w);
         write_checkpoint_file(checkpoint_path.string(), c.text_hash, "run", w);
     };

@@ -135,8 +135,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             cracks_at = r.get<StreamPosition>();
             wall_before_s = r.get<double>();
             snapshots = nlohmann::json::parse(r.string());
-            series.resize(r.get<std::uint64_t>() & 0xffff);
-            for (auto& [t, f] : series) t = r.get<double>(), f = r.string();
+            series = get_series(r);
             sim.load_state(r);
             test.load_state(r);
             profile_before = r.get<RunProfile>();
@@ -270,8 +269,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         w.put(cracks.position());
         w.put(elapsed_s());
         w.put_string(snapshots.dump());
-        w.put(static_cast<std::uint64_t>(pvd.entries().size()));
-        for (const auto& [t, f] : pvd.entries()) w.put(t), w.put_string(f);
+        put_series(w, pvd.entries());
         sim.save_state(w);
         test.save_state(w);
         w.put(profile_now());
