@@ -1,6 +1,7 @@
 // Calibration: the orthogonal arrays, the ANOVA against a textbook and against an independent least-squares
 // computation, the runs table, the fit on a response map with a known optimum, and the command line
 // (refused files, an interrupted calibration resumed).
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -109,7 +110,7 @@ TEST(Anova, AgreesWithLeastSquaresOnDummyCodedFactorsAndScipysFDistribution) {
     const std::vector<std::string> names{"A", "B", "C", "D", "E", "F"};
     const AnovaTable t = main_effects_anova(a.level, y, names, "y");
 
-    const fs::path data = fs::temp_directory_path() / "crushlab_anova_reference.csv";
+    const fs::path data = fs::temp_directory_path() / ("crushlab_anova_reference_" + std::to_string(::getpid()) + ".csv");
     {
         std::ofstream out(data);
         out.precision(17);

@@ -1,5 +1,6 @@
 // The automatic fit on small real specimens: two micro-parameters (E*, c) to two macro-properties of the
 // UCS test (E, UCS), ending within tolerance after a bounded number of runs. Slow tier: a minute or two.
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(FitSlow, FitsTwoParametersOfSmallUcsSpecimensWithinABoundedNumberOfRuns) {
-    const fs::path dir = fs::temp_directory_path() / "crushlab_fit_slow";
+    const fs::path dir = fs::temp_directory_path() / ("crushlab_fit_slow_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     // With Table 3 the 16 x 32 mm quick cylinder gives E 6.5 GPa (secant at 50 %, measurement spheres) and UCS

@@ -1,5 +1,6 @@
 #include "io/case_file.hpp"
 
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include "app/calibrate.hpp"
@@ -146,7 +147,8 @@ namespace crushlab {
 namespace {
 
 TEST(BallList, ReadsCsvAndPlainXyzrAndNamesTheBadLine) {
-    const auto dir = std::filesystem::temp_directory_path();
+    const auto dir = std::filesystem::temp_directory_path() / ("crushlab_ball_list_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
     const auto csv = dir / "crushlab_balls.csv", xyzr = dir / "crushlab_balls.xyzr", bad = dir / "crushlab_bad.xyzr";
     std::ofstream(csv) << "x_m,y_m,z_m,radius_m\n0,0,0,0.001\n0.002,0,0,0.0015\n";
     std::ofstream(xyzr) << "# exported\n0 0 0 0.001\n\n0.002 0 0 0.0015  # last\n";

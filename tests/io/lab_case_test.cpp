@@ -1,5 +1,6 @@
 // Lab-test case files: every key validated with file, line and key in the message; the paper's cases
 // carry the material of Table 3; the specimen cache key follows the genesis inputs only.
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -149,7 +150,7 @@ TEST(SpecimenCache, KeyFollowsTheGenesisInputsOnly) {
 
 TEST(RunDirectory, RefusesReplacesAndResumes) {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / "crushlab_run_directory_test";
+    const fs::path dir = fs::temp_directory_path() / ("crushlab_run_directory_test_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     EXPECT_FALSE(prepare_run_directory(dir.string(), ExistingRun::Refuse));  // absent: created
     EXPECT_TRUE(fs::exists(dir / ".crushlab-run"));

@@ -1,5 +1,6 @@
 // `crushlab paper --quick`: the three tests on small specimens and a report with every field filled
 // (slow tier: about 4 minutes on two cores).
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -34,7 +35,7 @@ std::vector<std::string> row_cells(const std::string& report, const std::string&
 }
 
 TEST(Paper, QuickRunWritesAReportWithEveryFieldFilled) {
-    const fs::path dir = fs::temp_directory_path() / "crushlab_paper_quick";
+    const fs::path dir = fs::temp_directory_path() / ("crushlab_paper_quick_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     const std::string cmd = std::string(CRUSHLAB_EXE) + " paper --quick --seed 2 --quiet --out " + (dir / "out").string() +
                             " --cache " + (dir / "cache").string() + " 2>" + (dir.string() + ".err");

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace crushlab::test {
 
@@ -36,8 +37,10 @@ class FolderTest : public ::testing::Test {
 protected:
     explicit FolderTest(std::string prefix) : prefix_(std::move(prefix)) {}
     void SetUp() override {
+        // The process id too: two suites run at once (a build and a sanitizer build) must not share a folder.
         dir_ = std::filesystem::temp_directory_path() /
-               (prefix_ + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               (prefix_ + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                std::to_string(::getpid()));
         std::filesystem::remove_all(dir_);
         std::filesystem::create_directories(dir_);
     }
