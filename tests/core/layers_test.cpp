@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,10 +26,13 @@ std::vector<std::string> layer_order(const fs::path& doc) {
     if (at == std::string::npos) return {};
     const std::string para = text.substr(at, text.find("\n\n", at) - at);
     const std::string order = para.substr(0, para.find(". A file"));
-    std::vector<std::string> names;
-    const std::regex name("`([a-z_]+)`");
-    for (auto it = std::sregex_iterator(order.begin(), order.end(), name); it != std::sregex_iterator(); ++it)
-        names.push_back((*it)[1]);
+    std::vector<std::string> names;  // every `name` in backticks
+    for (std::size_t open = order.find('`'); open != std::string::npos; open = order.find('`', open)) {
+        const std::size_t close = order.find('`', open + 1);
+        if (close == std::string::npos) break;
+        names.push_back(order.substr(open + 1, close - open - 1));
+        open = close + 1;
+    }
     return names;
 }
 
@@ -43,7 +45,16 @@ std::vector<std::string> upward_includes(const fs::path& src, const std::vector<
             if (order[k] == folder) return static_cast<int>(k);
         return -1;
     };
-    const std::regex include(R"(^\s*#\s*include\s+"([a-z_]+)/[^"]+")");
+    // The folder of a quoted include ("folder/file.hpp"), or "" for any other line.
+    auto included_folder = [](const std::string& line) -> std::string {
+        const std::size_t hash = line.find_first_not_of(" \t");
+        if (hash == std::string::npos || line.compare(hash, 8, "#include") != 0) return "";
+        const std::size_t quote = line.find('"', hash);
+        const std::size_t slash = quote == std::string::npos ? quote : line.find('/', quote);
+        if (slash == std::string::npos) return "";
+        const std::string folder = line.substr(quote + 1, slash - quote - 1);
+        return folder.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos ? folder : "";
+    };
     for (const auto& dir : fs::directory_iterator(src)) {
         if (!dir.is_directory()) continue;
         const std::string folder = dir.path().filename().string();
@@ -57,10 +68,10 @@ std::vector<std::string> upward_includes(const fs::path& src, const std::vector<
             std::istringstream lines(slurp(file.path()));
             std::string line;
             while (std::getline(lines, line)) {
-                std::smatch m;
-                if (!std::regex_search(line, m, include)) continue;
-                const int to = rank(m[1]);
-                if (to > own || (to < 0 && fs::is_directory(src / m[1].str())))
+                const std::string to_folder = included_folder(line);
+                if (to_folder.empty()) continue;
+                const int to = rank(to_folder);
+                if (to > own || (to < 0 && fs::is_directory(src / to_folder)))
                     found.push_back(fs::relative(file.path(), src).string() + ": " + line);
             }
         }
