@@ -25,6 +25,7 @@ add_executable(crushlab_tests
   io/cli_test.cpp
   io/lab_case_test.cpp
   io/checkpoint_test.cpp
+  io/crack_log_test.cpp
   analysis/fragments_test.cpp
   analysis/cone_core_test.cpp
   lab/curves_test.cpp

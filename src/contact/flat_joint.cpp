@@ -188,6 +188,7 @@ JointStepResult flat_joint_step(JointTable& t, std::size_t k, const JointKinemat
                 ev.normal = n;
                 ev.size_m = 2.0 * std::sqrt(area / std::numbers::pi);
                 ev.sigma_pa = sigma;
+                ev.sigma_bending_pa = kn * (a * u.centroid_x_m + c * u.centroid_y_m);
                 ev.tau_pa = std::sqrt(tau2);
                 ev.energy_j = 0.5 * kn * r2 * flat_joint_gap_squared_integral(g_s, a, c, u) + 0.5 * norm2(shear) / ksa;
                 events.push_back(ev);

@@ -73,6 +73,9 @@ struct CrackEvent {
     Vec3 normal;                   ///< joint normal
     double size_m = 0;             ///< diameter of a disk of the element's area [m]
     double sigma_pa = 0;           ///< element normal stress at breakage, tension-positive [Pa]
+    /// The part of sigma_pa from the joint's bending: k_n·(θ_b × r_e)·n at the element's centroid [Pa].
+    /// sigma_pa − sigma_bending_pa is the part from the joint's uniform opening, k_n·g_s.
+    double sigma_bending_pa = 0;
     double tau_pa = 0;             ///< element shear stress at breakage [Pa]
     double energy_j = 0;           ///< strain energy the element held when it broke [J]
 };

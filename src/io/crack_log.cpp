@@ -25,8 +25,15 @@ void put(std::string& line, std::uint64_t v) {
 
 const char* CrackLogWriter::header() {
     return "step,time_s,joint,ball1_id,ball2_id,element,mode,x_m,y_m,z_m,normal_x,normal_y,normal_z,size_m,"
-           "sigma_pa,tau_pa,energy_j,load_force_n,load_displacement_m";
+           "sigma_pa,sigma_bending_pa,tau_pa,energy_j,load_force_n,load_displacement_m";
 }
+
+namespace {
+/// The header of crack logs written before sigma_bending_pa (read back as well).
+constexpr const char* kHeaderWithoutBending =
+    "step,time_s,joint,ball1_id,ball2_id,element,mode,x_m,y_m,z_m,normal_x,normal_y,normal_z,size_m,"
+    "sigma_pa,tau_pa,energy_j,load_force_n,load_displacement_m";
+}  // namespace
 
 CrackLogWriter::CrackLogWriter(const std::string& path, const StreamPosition* resume) {
     if (resume) cut_stream_back(path, *resume);
@@ -56,6 +63,7 @@ void CrackLogWriter::write(const std::vector<CrackEvent>& events, const CrackLoa
         for (int k = 0; k < 3; ++k) put(line, e.normal[k]);
         put(line, e.size_m);
         put(line, e.sigma_pa);
+        put(line, e.sigma_bending_pa);
         put(line, e.tau_pa);
         put(line, e.energy_j);
         put(line, load.force_n);
@@ -70,8 +78,10 @@ std::vector<CrackRecord> read_crack_log(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw InputError(path, 0, "", "cannot be read (a lab-test run directory has cracks.csv)");
     std::string line;
-    if (!std::getline(in, line) || line != CrackLogWriter::header())
+    if (!std::getline(in, line) || (line != CrackLogWriter::header() && line != kHeaderWithoutBending))
         throw InputError(path, 1, "", "is not a crack log (its header differs from crushlab's cracks.csv)");
+    // Logs written before sigma_bending_pa have one column fewer; the load columns are the last two.
+    const std::size_t columns = line == CrackLogWriter::header() ? 20 : 19;
     std::vector<CrackRecord> out;
     int number = 1;
     while (std::getline(in, line)) {
@@ -80,7 +90,8 @@ std::vector<CrackRecord> read_crack_log(const std::string& path) {
         std::vector<std::string> cell;
         std::stringstream row(line);
         for (std::string c; std::getline(row, c, ',');) cell.push_back(c);
-        if (cell.size() != 19) throw InputError(path, number, "", "has " + std::to_string(cell.size()) + " cells, not 19");
+        if (cell.size() != columns)
+            throw InputError(path, number, "", "has " + std::to_string(cell.size()) + " cells, not " + std::to_string(columns));
         try {
             CrackRecord r;
             r.step = std::stoull(cell[0]);
@@ -91,8 +102,10 @@ std::vector<CrackRecord> read_crack_log(const std::string& path) {
             r.position_m = {std::stod(cell[7]), std::stod(cell[8]), std::stod(cell[9])};
             r.normal = {std::stod(cell[10]), std::stod(cell[11]), std::stod(cell[12])};
             r.size_m = std::stod(cell[13]);
-            r.load_force_n = std::stod(cell[17]);
-            r.load_displacement_m = std::stod(cell[18]);
+            r.sigma_pa = std::stod(cell[14]);
+            if (columns == 20) r.sigma_bending_pa = std::stod(cell[15]);
+            r.load_force_n = std::stod(cell[columns - 2]);
+            r.load_displacement_m = std::stod(cell[columns - 1]);
             out.push_back(r);
         } catch (const std::exception&) {
             throw InputError(path, number, "", "has a malformed cell");

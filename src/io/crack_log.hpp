@@ -41,9 +41,10 @@ struct CrackRecord {
     bool shear = false;
     Vec3 position_m, normal;
     double size_m = 0, load_force_n = 0, load_displacement_m = 0;
+    double sigma_pa = 0, sigma_bending_pa = 0;  ///< 0 where the log predates the bending column [Pa]
 };
 
-/// Reads cracks.csv. Throws InputError naming the file and line of a malformed row.
+/// Reads cracks.csv (also those written before the sigma_bending_pa column). Throws InputError naming the file and line of a malformed row.
 std::vector<CrackRecord> read_crack_log(const std::string& path);
 
 }  // namespace crushlab

@@ -52,6 +52,8 @@ TEST(FlatJointBreakage, PullingApartBreaksEveryElementInTensionAtSigmaCTimesArea
         EXPECT_EQ(e.mode, CrackMode::Tension);
         EXPECT_GE(e.sigma_pa, p.bond_tensile_strength_pa);
         EXPECT_LE(e.sigma_pa / p.bond_tensile_strength_pa - 1.0, 1e-6);
+        // A pure opening: no part of the stress comes from bending.
+        EXPECT_LE(std::abs(e.sigma_bending_pa), 1e-9 * p.bond_tensile_strength_pa);
     }
     EXPECT_NEAR(peak / strength_force, 1.0, 1e-6);
     EXPECT_EQ(sim.joint_counts().cracks_tension, log.size());
@@ -161,6 +163,8 @@ TEST(FlatJointBreakage, BendingBreaksTheOuterElementFirstAndTheRestKeepsItsExact
     ASSERT_EQ(log.size(), 1u);
     EXPECT_EQ(log[0].element, 1);
     EXPECT_EQ(log[0].mode, CrackMode::Tension);
+    // A pure rotation: the whole stress is the bending part, k_n·θ·ρ at the centroid, to second order in θ.
+    EXPECT_NEAR(log[0].sigma_bending_pa / log[0].sigma_pa, 1.0, 1e-3);
     b.spin[1] = {};
     sim.run(1);
 
