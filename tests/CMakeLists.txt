@@ -30,9 +30,10 @@ add_executable(crushlab_tests
   analysis/cone_core_test.cpp
   lab/curves_test.cpp
   lab/lab_test_test.cpp
+  lab/paper_report_test.cpp
   calibration/calibration_test.cpp
 )
-target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main)
+target_link_libraries(crushlab_tests PRIVATE crushlab_lib GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(crushlab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(crushlab_tests PRIVATE
   CRUSHLAB_EXE="$<TARGET_FILE:crushlab>"

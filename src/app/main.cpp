@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
     CLI::App* paper = app.add_subcommand("paper", "Run the paper's UCS, Brazilian and ball-plane tests and write report.md");
     paper->add_option("--out", paper_options.out_dir, "Output directory")->required();
     paper->add_flag("--quick", paper_options.quick, "Small specimens (about 3 minutes; not comparable with the paper)");
-    paper->add_option("--seed", paper_options.seed, "Genesis seed of the three specimens (default: the cases' own, 1)")
+    paper->add_option("--seed", paper_options.seeds,
+                      "Genesis seed of the three specimens (default: the cases' own, 1); repeat it for several seeds, "
+                      "each into OUT/seed-N/ with one report.md over all")
         ->check(CLI::PositiveNumber);
     paper->add_option("--threads", paper_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     CLI::Option* paper_force_option = paper->add_flag("--force", paper_force, "Replace existing sub-runs");
