@@ -289,8 +289,8 @@ void Simulation::compute_joint_forces(double dt) {
         freed.emplace_back(joints_.ball1[k], joints_.ball2[k]);
     }
     if (!freed.empty() && neighbours_valid_) {
-        contacts_.insert(freed, balls_.id);
-        adjacency_.build(contacts_, balls_.size());
+        const std::vector<std::uint32_t> added = contacts_.insert(freed, balls_.id);
+        adjacency_.insert(contacts_, added, balls_.size());
     }
     times_.joint_events += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 }

@@ -1,5 +1,7 @@
 #include "model/contact_table.hpp"
 
+#include <algorithm>
+
 namespace crushlab {
 namespace {
 
@@ -49,34 +51,57 @@ void BallContacts::rebuild(const std::vector<BallPair>& new_pairs, const std::ve
     normal_force.assign(n, 0.0);
 }
 
-void BallContacts::insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids) {
-    if (added.empty()) return;
-    const std::size_t n = size() + added.size();
-    BallContacts merged;
-    merged.ball1.reserve(n); merged.ball2.reserve(n); merged.shear_force.reserve(n); merged.normal.reserve(n);
-    merged.force.reserve(n); merged.moment1.reserve(n); merged.moment2.reserve(n); merged.normal_force.reserve(n);
-    merged.touching.reserve(n);
-    auto take = [&](std::size_t o) {
-        merged.ball1.push_back(ball1[o]); merged.ball2.push_back(ball2[o]);
-        merged.shear_force.push_back(shear_force[o]); merged.normal.push_back(normal[o]);
-        merged.force.push_back(force[o]); merged.moment1.push_back(moment1[o]); merged.moment2.push_back(moment2[o]);
-        merged.normal_force.push_back(normal_force[o]); merged.touching.push_back(touching[o]);
-    };
-    auto add = [&](const BallPair& p) {
-        merged.ball1.push_back(p.first); merged.ball2.push_back(p.second);
-        merged.shear_force.emplace_back(); merged.normal.emplace_back(); merged.force.emplace_back();
-        merged.moment1.emplace_back(); merged.moment2.emplace_back(); merged.normal_force.push_back(0.0);
-        merged.touching.push_back(0);
-    };
-    std::size_t o = 0;
-    for (const BallPair& p : added) {
-        const auto key = std::make_pair(ids[p.first], ids[p.second]);
-        while (o < size() && key_less(std::make_pair(ids[ball1[o]], ids[ball2[o]]), key)) take(o++);
-        if (o < size() && std::make_pair(ids[ball1[o]], ids[ball2[o]]) == key) continue;  // already there
-        add(p);
+namespace {
+
+/// Opens a default slot in v before each old position at[j] (ascending; equal positions keep their order),
+/// moving the old entries up from the back: v grows by at.size() and no entry is copied twice.
+template <class T>
+void open_slots(std::vector<T>& v, const std::vector<std::uint32_t>& at) {
+    const std::size_t old_n = v.size(), m = at.size();
+    v.resize(old_n + m);
+    std::size_t end = old_n;
+    for (std::size_t j = m; j-- > 0;) {
+        const std::size_t begin = at[j];
+        std::move_backward(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end),
+                           v.begin() + static_cast<std::ptrdiff_t>(end + j + 1));
+        v[begin + j] = T{};
+        end = begin;
     }
-    while (o < size()) take(o++);
-    *this = std::move(merged);
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> BallContacts::insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids) {
+    const std::size_t old_n = size();
+    const auto key = [&](std::size_t o) { return std::make_pair(ids[ball1[o]], ids[ball2[o]]); };
+    // Where each new pair goes: the first old entry not below it (a binary search from the last one found).
+    std::vector<std::uint32_t> at;
+    std::vector<BallPair> pairs;
+    std::size_t from = 0;
+    for (const BallPair& p : added) {
+        const auto k = std::make_pair(ids[p.first], ids[p.second]);
+        std::size_t lo = from, hi = old_n;
+        while (lo < hi) {
+            const std::size_t mid = lo + (hi - lo) / 2;
+            if (key_less(key(mid), k)) lo = mid + 1;
+            else hi = mid;
+        }
+        from = lo;
+        if (lo < old_n && key(lo) == k) continue;  // already there
+        at.push_back(static_cast<std::uint32_t>(lo));
+        pairs.push_back(p);
+    }
+    if (at.empty()) return {};
+    open_slots(ball1, at); open_slots(ball2, at); open_slots(shear_force, at); open_slots(normal, at);
+    open_slots(force, at); open_slots(moment1, at); open_slots(moment2, at); open_slots(normal_force, at);
+    open_slots(touching, at);
+    std::vector<std::uint32_t> placed(at.size());
+    for (std::size_t j = 0; j < at.size(); ++j) {
+        placed[j] = at[j] + static_cast<std::uint32_t>(j);
+        ball1[placed[j]] = pairs[j].first;
+        ball2[placed[j]] = pairs[j].second;
+    }
+    return placed;
 }
 
 void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::vector<std::uint64_t>& ids) {
@@ -109,6 +134,47 @@ void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::ve
 }
 
 void Adjacency::build(const BallContacts& c, std::size_t ball_count) { build(c.ball1, c.ball2, ball_count); }
+
+void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& added, std::size_t ball_count) {
+    if (added.empty()) return;
+    // The old index of every contact after the j-th added one went up by j + 1: old index o is now
+    // o + (the number of added contacts whose old insertion point added[j] − j is at or below o).
+    std::vector<std::uint32_t> old_at(added.size());
+    for (std::size_t j = 0; j < added.size(); ++j) old_at[j] = added[j] - static_cast<std::uint32_t>(j);
+    const auto moved = [&](std::uint32_t entry) {
+        const std::uint32_t o = entry >> 1;
+        const auto shift = static_cast<std::uint32_t>(std::upper_bound(old_at.begin(), old_at.end(), o) - old_at.begin());
+        return ((o + shift) << 1) | (entry & 1u);
+    };
+    // The new entries, by ball and then by entry (that is by contact index, the order of each ball's list).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> fresh;
+    fresh.reserve(2 * added.size());
+    for (std::uint32_t q : added) {
+        fresh.emplace_back(c.ball1[q], q << 1);
+        fresh.emplace_back(c.ball2[q], (q << 1) | 1u);
+    }
+    std::sort(fresh.begin(), fresh.end());
+    // From the last ball down, each list merged with its new entries into its place, which has moved up by
+    // the new entries of the balls below it: nothing is overwritten before it is read.
+    entries.resize(entries.size() + fresh.size());
+    std::size_t write = entries.size(), f = fresh.size();
+    for (std::size_t i = ball_count; i-- > 0;) {
+        const std::uint32_t begin = offsets[i], end = offsets[i + 1];
+        offsets[i + 1] = static_cast<std::uint32_t>(write);
+        if (f == 0) {  // no new entries below: the rest stays in place, with its indices moved
+            for (std::uint32_t k = 0; k < end; ++k) entries[k] = moved(entries[k]);
+            break;
+        }
+        std::size_t g = f;
+        while (g > 0 && fresh[g - 1].first == i) --g;
+        for (std::uint32_t r = end; r > begin; --r) {
+            const std::uint32_t old = moved(entries[r - 1]);
+            while (f > g && fresh[f - 1].second > old) entries[--write] = fresh[--f].second;
+            entries[--write] = old;
+        }
+        while (f > g) entries[--write] = fresh[--f].second;
+    }
+}
 
 void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
                       std::size_t ball_count) {

@@ -34,8 +34,9 @@ struct BallContacts {
     void rebuild(const std::vector<BallPair>& new_pairs, const std::vector<std::uint64_t>& ids);
     /// Adds the pairs `added` (sorted like the table; those already present are skipped) with no state and
     /// nothing touching, keeping every entry's state and per-step results: a pair whose flat joint was
-    /// deleted joins the contacts without a neighbour search.
-    void insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids);
+    /// deleted joins the contacts without a neighbour search. Returns the positions of the added entries
+    /// in the table (ascending), for Adjacency::insert.
+    std::vector<std::uint32_t> insert(const std::vector<BallPair>& added, const std::vector<std::uint64_t>& ids);
 };
 
 /// Ball–wall contacts, sorted by (ball id, wall index).
@@ -60,6 +61,9 @@ struct Adjacency {
     std::vector<std::uint32_t> entries;
     /// Builds it from contacts sorted by the ordered id pair (the order is then the partner-id order).
     void build(const BallContacts& contacts, std::size_t ball_count);
+    /// After contacts.insert returned `added`: the adjacency build(contacts) would give, in one pass over
+    /// the entries instead of a rebuild.
+    void insert(const BallContacts& contacts, const std::vector<std::uint32_t>& added, std::size_t ball_count);
     /// Builds it for wall contacts: entries are plain wall-contact indices in wall order.
     void build(const WallContacts& contacts, std::size_t ball_count);
     /// Builds it for pairs given as two index arrays sorted by the ordered id pair (flat joints).

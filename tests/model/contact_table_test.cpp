@@ -1,7 +1,11 @@
 // BallContacts::insert against the table it must give: the union of the pairs in (id1, id2) order, every
-// present entry with its state and results, the new ones empty.
+// present entry with its state and results, the new ones empty; Adjacency::insert against a rebuild.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <set>
+
+#include "core/rng.hpp"
 #include "model/contact_table.hpp"
 
 namespace crushlab {
@@ -47,6 +51,50 @@ TEST(BallContacts, InsertMergesInIdOrderAndKeepsEveryEntrysState) {
     rebuilt.rebuild({{1, 3}, {1, 2}, {1, 0}, {3, 0}, {2, 0}}, ids);
     EXPECT_EQ(rebuilt.ball1, c.ball1);
     EXPECT_EQ(rebuilt.ball2, c.ball2);
+}
+
+TEST(Adjacency, InsertGivesTheAdjacencyABuildWouldGive) {
+    Rng rng(11);
+    for (int trial = 0; trial < 200; ++trial) {
+        SCOPED_TRACE(trial);
+        // Balls with shuffled ids, random pairs, and random pairs to add (some already present, some at the
+        // ends of the table, some on balls with no contact yet).
+        const std::size_t balls = 2 + static_cast<std::size_t>(rng.uniform(0, 60));
+        std::vector<std::uint64_t> ids(balls);
+        for (std::size_t i = 0; i < balls; ++i) ids[i] = 1000 + 7 * i;
+        for (std::size_t i = balls; i-- > 1;) std::swap(ids[i], ids[static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(i + 1))) % (i + 1)]);
+        auto random_pairs = [&](int count) {
+            std::set<std::pair<std::uint64_t, std::uint64_t>> keys;
+            for (int k = 0; k < count; ++k) {
+                const auto a = static_cast<std::uint32_t>(rng.uniform(0.0, static_cast<double>(balls))) % balls;
+                const auto b = static_cast<std::uint32_t>(rng.uniform(0.0, static_cast<double>(balls))) % balls;
+                if (a != b) keys.insert({std::min(ids[a], ids[b]), std::max(ids[a], ids[b])});
+            }
+            std::vector<BallPair> out;
+            for (const auto& [x, y] : keys) {
+                const auto i = static_cast<std::uint32_t>(std::find(ids.begin(), ids.end(), x) - ids.begin());
+                const auto j = static_cast<std::uint32_t>(std::find(ids.begin(), ids.end(), y) - ids.begin());
+                out.emplace_back(i, j);
+            }
+            return out;
+        };
+        const std::vector<BallPair> present = random_pairs(static_cast<int>(rng.uniform(0, 200)));
+        const std::vector<BallPair> added = random_pairs(static_cast<int>(rng.uniform(1, 12)));
+        BallContacts c;
+        c.rebuild(present, ids);
+        Adjacency adjacency;
+        adjacency.build(c, balls);
+        const std::vector<std::uint32_t> at = c.insert(added, ids);
+        adjacency.insert(c, at, balls);
+        // The positions returned hold the added pairs that were new.
+        for (std::uint32_t q : at)
+            EXPECT_EQ(std::count(present.begin(), present.end(), BallPair{c.ball1[q], c.ball2[q]}), 0);
+        EXPECT_EQ(c.size(), present.size() + at.size());
+        Adjacency rebuilt;
+        rebuilt.build(c, balls);
+        EXPECT_EQ(adjacency.offsets, rebuilt.offsets);
+        EXPECT_EQ(adjacency.entries, rebuilt.entries);
+    }
 }
 
 }  // namespace
