@@ -1,11 +1,13 @@
 // Google Benchmark micro-benchmarks (bench/run.sh runs them; docs/performance.md): the memory bandwidth
 // of this machine (a STREAM triad, the roofline's bandwidth) and the bonded step with the intact-joint
-// kernel against the reference joint path on the same bonded packing; and the closed-part integral of a
-// broken element whose hinge line crosses it (the costly case of a cracked specimen's joints).
+// kernel against the reference joint path on the same bonded packing; the closed-part integral of a
+// broken element whose hinge line crosses it (the costly case of a cracked specimen's joints); and the
+// contact table's update in a step that deletes joints, against rebuilding the same table.
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "contact/flat_joint_geometry.hpp"
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
+#include "model/contact_table.hpp"
 #include "genesis/random_packing.hpp"
 
 namespace {
@@ -103,6 +106,48 @@ void BM_ClosedGapIntegralPartlyClosed(benchmark::State& state) {
         benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedGapIntegralPartlyClosed)->Unit(benchmark::kMicrosecond);
+
+// A step that deletes four joints on the full-size cylinder's scale (105,456 balls on a lattice, 2 linear
+// contacts per ball): Arg 0 the update such a step makes (BallContacts::insert and Adjacency::insert),
+// Arg 1 the rebuild of the same table and adjacency it replaced.
+void BM_DeletionContactUpdate(benchmark::State& state) {
+    const std::uint32_t side = 48, balls = side * side * 46;
+    std::vector<std::uint64_t> ids(balls);
+    for (std::uint32_t i = 0; i < balls; ++i) ids[i] = i;
+    std::vector<BallPair> pairs, freed;
+    for (std::uint32_t i = 0; i + side < balls; ++i) {
+        pairs.emplace_back(i, i + side);  // two lattice neighbours each; the third (i, i + 1) is freed now and then
+        if (i + side * side < balls) pairs.emplace_back(i, i + side * side);
+        if (i % 26347 == 1) freed.emplace_back(i, i + 1);
+    }
+    std::sort(pairs.begin(), pairs.end());
+    BallContacts table;
+    table.rebuild(pairs, ids);
+    Adjacency adjacency;
+    adjacency.build(table, balls);
+    std::vector<BallPair> all = pairs;
+    all.insert(all.end(), freed.begin(), freed.end());
+    std::sort(all.begin(), all.end());
+    const bool rebuild = state.range(0) == 1;
+    // The copies keep their storage from one iteration to the next, as the engine's table does.
+    BallContacts c;
+    Adjacency a;
+    for (auto _ : state) {
+        state.PauseTiming();
+        c = table;
+        a = adjacency;
+        state.ResumeTiming();
+        if (rebuild) {
+            c.rebuild(all, ids);
+            a.build(c, balls);
+        } else {
+            a.insert(c, c.insert(freed, ids), balls);
+        }
+        benchmark::DoNotOptimize(a.entries.data());
+    }
+    state.counters["contacts"] = static_cast<double>(table.size());
+}
+BENCHMARK(BM_DeletionContactUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -58,6 +58,8 @@ namespace {
 template <class T>
 void open_slots(std::vector<T>& v, const std::vector<std::uint32_t>& at) {
     const std::size_t old_n = v.size(), m = at.size();
+    // Room for the deletions of many steps at once: an eighth more than needed when it must grow.
+    if (v.capacity() < old_n + m) v.reserve(old_n + m + old_n / 8 + 64);
     v.resize(old_n + m);
     std::size_t end = old_n;
     for (std::size_t j = m; j-- > 0;) {
@@ -156,6 +158,8 @@ void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& 
     std::sort(fresh.begin(), fresh.end());
     // From the last ball down, each list merged with its new entries into its place, which has moved up by
     // the new entries of the balls below it: nothing is overwritten before it is read.
+    if (entries.capacity() < entries.size() + fresh.size())
+        entries.reserve(entries.size() + fresh.size() + entries.size() / 8 + 64);
     entries.resize(entries.size() + fresh.size());
     std::size_t write = entries.size(), f = fresh.size();
     for (std::size_t i = ball_count; i-- > 0;) {
