@@ -109,7 +109,7 @@ BENCHMARK(BM_ClosedGapIntegralPartlyClosed)->Unit(benchmark::kMicrosecond);
 
 // A step that deletes four joints on the full-size cylinder's scale (105,456 balls on a lattice, 2 linear
 // contacts per ball): Arg 0 the update such a step makes (BallContacts::insert and Adjacency::insert),
-// Arg 1 the rebuild of the same table and adjacency it replaced.
+// Arg 1 a rebuild of the same table and adjacency (the order of work of the copy and rebuild it replaced).
 void BM_DeletionContactUpdate(benchmark::State& state) {
     const std::uint32_t side = 48, balls = side * side * 46;
     std::vector<std::uint64_t> ids(balls);
