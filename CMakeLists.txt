@@ -13,6 +13,23 @@ option(CRUSHLAB_WERROR "Treat warnings as errors" OFF)
 option(CRUSHLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CRUSHLAB_BUILD_TESTS "Build the tests" ON)
 option(CRUSHLAB_FUZZ "Build the libFuzzer targets (clang) in fuzz/" OFF)
+# The Python module (src/python/, docs/python.md): built when pybind11 is found, never in the sanitizer or
+# fuzzing builds (a sanitized extension would need the sanitizer runtime preloaded into the interpreter).
+option(CRUSHLAB_PYTHON "Build the Python module crushlab (build/python/crushlab)" ON)
+if(CRUSHLAB_SANITIZE OR CRUSHLAB_FUZZ)
+  set(CRUSHLAB_PYTHON OFF)
+endif()
+if(CRUSHLAB_PYTHON)
+  # Debian's interpreter, the one python3-numpy and python3-pybind11 belong to, unless one is given.
+  if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(STATUS "crushlab: pybind11 not found (Debian: pybind11-dev), the Python module is not built")
+    set(CRUSHLAB_PYTHON OFF)
+  endif()
+endif()
 
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -110,6 +127,12 @@ add_library(crushlab_lib
   src/app/genesis_command.cpp
 )
 set_target_properties(crushlab_lib PROPERTIES OUTPUT_NAME crushlab)
+if(CRUSHLAB_PYTHON)
+  # The module links this same library: position-independent code, without semantic interposition so that
+  # the compiler inlines and optimises as in the executable's default (PIE) code.
+  set_target_properties(crushlab_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(crushlab_lib PRIVATE -fno-semantic-interposition)
+endif()
 target_include_directories(crushlab_lib PUBLIC src)
 
 target_compile_definitions(crushlab_lib PUBLIC CRUSHLAB_VERSION="${PROJECT_VERSION}")
@@ -119,6 +142,7 @@ target_link_libraries(crushlab_lib PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_js
 
 add_executable(crushlab src/app/main.cpp)
 target_link_libraries(crushlab PRIVATE crushlab_lib CLI11::CLI11)
+install(TARGETS crushlab RUNTIME DESTINATION bin)
 
 # Micro-benchmarks (Google Benchmark; bench/run.sh): the STREAM triad and the bonded step by kernel.
 find_package(benchmark QUIET)
@@ -133,6 +157,10 @@ if(CRUSHLAB_FUZZ)
     target_link_libraries(${_target} PRIVATE crushlab_lib)
     target_link_options(${_target} PRIVATE -fsanitize=fuzzer)
   endforeach()
+endif()
+
+if(CRUSHLAB_PYTHON)
+  add_subdirectory(src/python)
 endif()
 
 if(CRUSHLAB_BUILD_TESTS)

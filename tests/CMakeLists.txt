@@ -53,3 +53,19 @@ target_compile_definitions(crushlab_slow_tests PRIVATE
   CRUSHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(crushlab_slow_tests crushlab)
 gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
+
+# The Python module's tests (pytest, tests/python/), one ctest test per file, in the default suite; not in
+# the sanitizer build, which has no module (docs/python.md).
+if(CRUSHLAB_PYTHON)
+  set(CRUSHLAB_PYTEST_FILES
+    test_determinism.py
+  )
+  foreach(_file IN LISTS CRUSHLAB_PYTEST_FILES)
+    get_filename_component(_name "${_file}" NAME_WE)
+    add_test(NAME python.${_name}
+      COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python/${_file}"
+      WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/python")
+    set_tests_properties(python.${_name} PROPERTIES LABELS default ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CRUSHLAB_EXE=$<TARGET_FILE:crushlab>;CRUSHLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_WAIT_POLICY=PASSIVE;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -9,6 +9,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-math-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-scipy python3-vtk9
+  python3-dev pybind11-dev python3-pytest
 )
 # The fuzzers need clang and its libFuzzer runtime (./dev fuzz).
 [ "${1:-}" = --fuzz ] && packages+=(clang libclang-rt-14-dev)

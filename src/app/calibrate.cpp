@@ -27,6 +27,16 @@ namespace crushlab {
 namespace fs = std::filesystem;
 using namespace calibration_detail;
 
+namespace {
+std::string& run_executable_path() {
+    static std::string path = "/proc/self/exe";
+    return path;
+}
+}  // namespace
+
+const std::string& run_executable() { return run_executable_path(); }
+void set_run_executable(const std::string& path) { run_executable_path() = path; }
+
 int calibrate_command(const CalibrateOptions& o) {
     const CalibrationSpec c = parse_calibration(read_file(o.file), o.file);
     const OrthogonalArray array = orthogonal_array(c.design);

@@ -51,6 +51,11 @@ struct CalibrateOptions {
     ExistingRun existing = ExistingRun::Refuse;
 };
 
+/// The executable the calibration's runs start as `EXE run CASE --out DIR ...`: "/proc/self/exe" (this
+/// crushlab) unless set, e.g. by the Python module, whose process is the interpreter.
+const std::string& run_executable();
+void set_run_executable(const std::string& path);
+
 /// Runs the design (resuming: skipping finished runs), writes runs.csv as runs finish, then the ANOVA and
 /// its plots. Returns the number of runs that failed (0: the ANOVA was written).
 int calibrate_command(const CalibrateOptions& o);

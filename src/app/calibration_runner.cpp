@@ -208,7 +208,7 @@ private:
             std::vector<char*> argv;
             for (auto& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
-            ::execv("/proc/self/exe", argv.data());
+            ::execv(run_executable().c_str(), argv.data());
             ::_exit(127);
         }
         return pid;

@@ -46,12 +46,14 @@ void print_report(const Specimen& s) {
 
 }  // namespace
 
+void set_genesis_seed(GenesisSpec& spec, std::uint64_t seed) {
+    spec.seed = seed;
+    spec.flat_joint.seed = seed;
+}
+
 void genesis_command(const GenesisOptions& o) {
     GenesisSpec spec = load_genesis_case(o.case_path);  // InputError before any work
-    if (o.seed) {
-        spec.seed = *o.seed;
-        spec.flat_joint.seed = *o.seed;
-    }
+    if (o.seed) set_genesis_seed(spec, *o.seed);
     set_thread_count(o.threads);
     std::fprintf(stderr, "crushlab genesis %s: seed %llu, %d threads\n", o.case_path.c_str(),
                  static_cast<unsigned long long>(spec.seed), thread_count());

@@ -13,6 +13,10 @@ struct GenesisOptions {
     int threads = 0;
 };
 
+struct GenesisSpec;
+/// Gives a genesis case another seed: the packing's and the joints' (their types and strengths).
+void set_genesis_seed(GenesisSpec& spec, std::uint64_t seed);
+
 /// Builds the specimen of a genesis case, with a progress line per stage, and writes it.
 void genesis_command(const GenesisOptions& options);
 

@@ -91,7 +91,9 @@ TEST(Layers, SourcesIncludeOnlyDownward) {
     const std::vector<std::string> order = layer_order(kRoot / "docs" / "architecture.md");
     ASSERT_GE(order.size(), 5u) << "docs/architecture.md has no \"Layers, bottom up:\" line";
     EXPECT_EQ(order.front(), "core");
-    EXPECT_EQ(order.back(), "app");
+    EXPECT_EQ(order.back(), "python");  // the Python module sits on top, over the command line's library
+    ASSERT_GE(order.size(), 2u);
+    EXPECT_EQ(order[order.size() - 2], "app");
     const std::vector<std::string> up = upward_includes(kRoot / "src", order);
     EXPECT_TRUE(up.empty()) << "upward includes:" << joined(up);
 }
