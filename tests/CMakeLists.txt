@@ -58,7 +58,13 @@ gtest_discover_tests(crushlab_slow_tests PROPERTIES LABELS slow ENVIRONMENT OMP_
 # the sanitizer build, which has no module (docs/python.md).
 if(CRUSHLAB_PYTHON)
   set(CRUSHLAB_PYTEST_FILES
+    test_cases.py
     test_determinism.py
+    test_simulation.py
+    test_runs.py
+    test_specimen.py
+    test_calibration.py
+    test_examples.py
   )
   foreach(_file IN LISTS CRUSHLAB_PYTEST_FILES)
     get_filename_component(_name "${_file}" NAME_WE)
