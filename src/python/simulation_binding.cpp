@@ -238,6 +238,7 @@ void bind_simulation(py::module_& m) {
         .def(py::init([](const py::object& c, const std::string& cache, bool progress) {
                  const std::shared_ptr<Case> k = py::isinstance<Case>(c) ? c.cast<std::shared_ptr<Case>>()
                                                                          : case_from_text(read_file(py::str(c)), py::str(c));
+                 py::gil_scoped_release release;  // a lab case may run genesis (minutes)
                  return std::make_unique<PySimulation>(*k, cache, progress);
              }), py::arg("case"), py::arg("cache") = "", py::arg("progress") = false,
              "From a case (Case or path): a plain case's scene with its joints; a lab-test case's specimen (from its "

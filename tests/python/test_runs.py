@@ -1,5 +1,6 @@
 """run_case and the lab tests from Python write the command line's run directory, byte for byte, and
 return its summary; the lab tests also return the history as NumPy arrays."""
+import json
 import os
 
 import numpy as np
@@ -55,3 +56,30 @@ def test_the_ball_plane_test_returns_its_summary_and_history_as_arrays(tmp_path,
     assert h["force_n"].max() == run.summary["peak_force_n"]
     assert (np.diff(h["step"]) == 20).all()
     assert len(run.cracks["step"]) == run.summary["cracks"]["tension"] + run.summary["cracks"]["shear"]
+
+
+def test_ctrl_c_during_run_case_checkpoints_and_a_resume_ends_as_the_command_lines_run(tmp_path):
+    import signal
+    import threading
+    from conftest import cli_run
+    long_case = crushlab.read_case(SETTLE).with_values({"simulation.steps": 80_000, "output.vtk_every_steps": 0})
+    path = tmp_path / "long.toml"
+    path.write_text(long_case.text)
+    out = str(tmp_path / "py")
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        crushlab.run_case(str(path), out, threads=1)
+        raise AssertionError("the run was not interrupted")
+    except KeyboardInterrupt:
+        pass
+    timer.join()
+    with open(os.path.join(out, "summary.json")) as f:
+        interrupted = json.load(f)
+    assert interrupted["status"] == "interrupted" and interrupted["reason"] == "SIGINT"
+    assert 0 < interrupted["step"] < 80_000 and os.path.exists(os.path.join(out, "checkpoint.clc"))
+    resumed = crushlab.run_case(str(path), out, threads=2, existing="resume")
+    assert resumed["status"] == "complete"
+    cli_summary = cli_run(path, str(tmp_path / "cli"), "--threads", 1)
+    assert without_clock(resumed) == without_clock(cli_summary)
+    same_files(out, str(tmp_path / "cli"), ["history.csv", "vtk/balls_000001.vtu"])
