@@ -29,6 +29,9 @@ std::shared_ptr<Case> case_from_text(const std::string& text, const std::string&
 /// A JSON value as the Python object json.loads would make of it.
 py::object to_python(const std::string& json_text);
 
+/// n when it is a thread count (0: all cores); else InputError (crushlab.CaseError) with key "threads".
+int checked_threads(int n);
+
 /// Adds crushlab.Simulation and crushlab.Wall to the module.
 void bind_simulation(py::module_& m);
 

@@ -39,6 +39,11 @@ std::shared_ptr<Case> case_from_text(const std::string& text, const std::string&
     return c;
 }
 
+int checked_threads(int n) {
+    if (n < 0) throw InputError("", 0, "threads", std::to_string(n) + " is not allowed: give 0 (all cores) or more");
+    return n;
+}
+
 namespace {
 
 PyObject* case_error = nullptr;     // crushlab.CaseError(ValueError)
@@ -91,6 +96,7 @@ py::object run(const py::object& case_like, const std::string& out, int threads,
                const std::string& cache) {
     const std::shared_ptr<Case> c = as_case(case_like);
     const ExistingRun policy = existing_policy(existing);
+    checked_threads(threads);
     std::string summary;
     {
         py::gil_scoped_release release;
@@ -162,7 +168,7 @@ PYBIND11_MODULE(_crushlab, m) {
         }
     });
 
-    m.def("set_threads", &set_thread_count, py::arg("threads"),
+    m.def("set_threads", [](int n) { set_thread_count(checked_threads(n)); }, py::arg("threads"),
           "Sets the OpenMP threads of the following steps (0: all cores). Results do not depend on it.");
     m.def("threads", &thread_count, "The OpenMP threads steps use.");
 
@@ -218,6 +224,7 @@ PYBIND11_MODULE(_crushlab, m) {
                         int threads, bool progress) {
               GenesisSpec spec = text ? parse_genesis_case(*text, path) : load_genesis_case(path);
               if (seed) set_genesis_seed(spec, *seed);
+              checked_threads(threads);
               auto s = std::make_shared<PySpecimen>();
               s->source = path;
               py::gil_scoped_release release;

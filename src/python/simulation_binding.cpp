@@ -255,7 +255,8 @@ void bind_simulation(py::module_& m) {
                     "E*, kappa*, mu.")
         .def("step", [](py::object self, std::uint64_t n, const py::object& callback, std::uint64_t every) {
                  PySimulation& s = self.cast<PySimulation&>();
-                 if (!callback.is_none() && every == 0) every = 1;
+                 if (callback.is_none()) every = 0;  // `every` paces a callback only
+                 else if (every == 0) every = 1;
                  std::uint64_t done = 0;
                  while (done < n) {
                      std::uint64_t chunk = n - done;
@@ -276,7 +277,7 @@ void bind_simulation(py::module_& m) {
         .def_property_readonly("time_step_s", [](PySimulation& s) { return s.sim().time_step_s(); },
                                "The time step the next step uses [s].")
         .def_property("threads", [](const PySimulation&) { return thread_count(); },
-                      [](PySimulation&, int n) { set_thread_count(n); },
+                      [](PySimulation&, int n) { set_thread_count(checked_threads(n)); },
                       "OpenMP threads of the next steps (process-wide, as crushlab.set_threads; 0: all cores).")
         .def_property_readonly("ball_count", [](PySimulation& s) { return s.sim().balls().size(); })
         .def("kinetic_energy_j", [](PySimulation& s) { return s.sim().kinetic_energy_j(); }, "Sum of 1/2 m v^2 + 1/2 I w^2 [J].")

@@ -182,3 +182,12 @@ def test_joint_arrays_have_one_row_per_joint(cache):
     j = sim.joints()
     along = np.einsum("ij,ij->i", j["shear_force_n"], j["normal"])
     assert np.abs(along).max() <= 1e-12 * np.abs(j["force_n"]).max()
+
+
+def test_every_without_a_callback_just_steps_and_a_negative_thread_count_is_refused(sim):
+    assert sim.step(250, every=100) == 250 and sim.step_count == 250
+    with pytest.raises(crushlab.CaseError) as e:
+        crushlab.set_threads(-1)
+    assert e.value.key == "threads"
+    with pytest.raises(crushlab.CaseError):
+        sim.threads = -2
