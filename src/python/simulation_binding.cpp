@@ -181,20 +181,20 @@ py::dict crack_arrays(const std::vector<CrackEvent>& all, std::uint64_t since_st
     py::array_t<std::uint64_t> step(n), id1(n), id2(n);
     py::array_t<std::uint32_t> joint(n);
     py::array_t<std::int32_t> element(n), mode(n);
-    py::array_t<double> time(n), size(n), sigma(n), tau(n), energy(n), position({n, py::ssize_t{3}}), normal({n, py::ssize_t{3}});
+    py::array_t<double> time(n), size(n), sigma(n), bending(n), tau(n), energy(n), position({n, py::ssize_t{3}}), normal({n, py::ssize_t{3}});
     auto p = position.mutable_unchecked<2>(), nn = normal.mutable_unchecked<2>();
     for (py::ssize_t k = 0; k < n; ++k) {
         const CrackEvent& c = *events[static_cast<std::size_t>(k)];
         step.mutable_at(k) = c.step, time.mutable_at(k) = c.time_s, joint.mutable_at(k) = c.joint;
         id1.mutable_at(k) = c.ball1, id2.mutable_at(k) = c.ball2, element.mutable_at(k) = c.element;
         mode.mutable_at(k) = c.mode == CrackMode::Shear ? 1 : 0;
-        size.mutable_at(k) = c.size_m, sigma.mutable_at(k) = c.sigma_pa, tau.mutable_at(k) = c.tau_pa, energy.mutable_at(k) = c.energy_j;
+        size.mutable_at(k) = c.size_m, sigma.mutable_at(k) = c.sigma_pa, bending.mutable_at(k) = c.sigma_bending_pa, tau.mutable_at(k) = c.tau_pa, energy.mutable_at(k) = c.energy_j;
         for (int a = 0; a < 3; ++a) p(k, a) = c.position_m[a], nn(k, a) = c.normal[a];
     }
     py::dict d;
     d["step"] = step, d["time_s"] = time, d["joint"] = joint, d["ball1_id"] = id1, d["ball2_id"] = id2;
     d["element"] = element, d["mode"] = mode, d["position_m"] = position, d["normal"] = normal, d["size_m"] = size;
-    d["sigma_pa"] = sigma, d["tau_pa"] = tau, d["energy_j"] = energy;
+    d["sigma_pa"] = sigma, d["sigma_bending_pa"] = bending, d["tau_pa"] = tau, d["energy_j"] = energy;
     return d;
 }
 

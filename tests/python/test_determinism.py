@@ -69,6 +69,7 @@ def test_a_lab_case_stepped_from_python_is_the_command_lines_lab_run(ball_plane_
     assert np.array_equal(cracks["element"], log["element"][before])
     assert same_bits(cracks["position_m"][:, 0], log["x_m"][before])
     assert same_bits(cracks["sigma_pa"], log["sigma_pa"][before])
+    assert same_bits(cracks["sigma_bending_pa"], log["sigma_bending_pa"][before])
     assert np.array_equal(cracks["mode"] == 1, np.array(log["mode"])[before] == "shear")
     later = sim.cracks(since_step=failure - 200)
     assert np.array_equal(later["step"], log["step"][before & (log["step"] >= failure - 200)])
