@@ -10,8 +10,16 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-scipy python3-vtk9
 )
-# The fuzzers need clang and its libFuzzer runtime (./dev fuzz).
-[ "${1:-}" = --fuzz ] && packages+=(clang libclang-rt-14-dev)
+for option in "$@"; do
+  case "$option" in
+    # The fuzzers need clang and its libFuzzer runtime (./dev fuzz).
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    # The one-node Slurm of the slow tier's `--executor slurm` test (tools/slurm-local.sh; ./dev slow).
+    # Installing them starts no daemon: the test starts its own and stops them.
+    --slurm) packages+=(slurm-wlm munge) ;;
+    *) echo "install-deps.sh: unknown option $option (allowed: --fuzz, --slurm)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
