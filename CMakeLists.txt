@@ -97,6 +97,7 @@ add_library(crushlab_lib
   src/calibration/fit.cpp
   src/app/calibration_file.cpp
   src/app/calibration_runner.cpp
+  src/app/slurm_executor.cpp
   src/app/calibrate.cpp
   src/app/fit_command.cpp
   src/app/checkpoint.cpp

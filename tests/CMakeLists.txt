@@ -47,6 +47,7 @@ add_executable(crushlab_slow_tests
   genesis/paper_sphere_test.cpp
   lab/paper_quick_test.cpp
   calibration/fit_slow_test.cpp
+  calibration/slurm_slow_test.cpp
 )
 target_link_libraries(crushlab_slow_tests PRIVATE crushlab_lib GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(crushlab_slow_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

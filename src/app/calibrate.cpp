@@ -47,8 +47,9 @@ int calibrate_command(const CalibrateOptions& o) {
             all.push_back(t);
             levels.push_back(l);
         }
-    PointRunner runner(c, o.out_dir, o.cache_dir, o.jobs, o.progress);
+    PointRunner runner(c, o.out_dir, o.cache_dir, o.jobs, o.progress, o.executor);
     validate_cases(runner, c, all);  // every case of the design is valid before anything is written
+    runner.check_executor();
     prepare_output(o.out_dir, o.existing, ".crushlab-calibration", c);
     const std::string runs_path = (fs::path(o.out_dir) / "runs.csv").string();
 
@@ -61,13 +62,14 @@ int calibrate_command(const CalibrateOptions& o) {
         const RunsRow* row = table.find(run_of(i), all[i].seed);
         if (row && (row->status == "complete" || !o.retry_failed)) continue;
         todo.push_back(all[i]);
+        todo.back().retry = row != nullptr;
         todo_index.push_back(i);
     }
     if (o.progress) {
         std::fprintf(stderr, "crushlab calibrate: design %s, %zu factors, %zu runs x %zu seed(s), tests:", c.design.c_str(),
                      c.factors.size(), array.runs(), c.seeds.size());
         for (const auto& t : c.tests) std::fprintf(stderr, " %s", t.c_str());
-        std::fprintf(stderr, "; %zu to run (%zu done), %d parallel jobs\n", todo.size(), all.size() - todo.size(), runner.jobs());
+        std::fprintf(stderr, "; %zu to run (%zu done), %s\n", todo.size(), all.size() - todo.size(), runner.describe_executor().c_str());
     }
     say_reuse(runner, c, o.progress);
     const auto start = std::chrono::steady_clock::now();

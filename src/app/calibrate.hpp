@@ -43,12 +43,23 @@ struct CalibrationSpec {
 
 CalibrationSpec parse_calibration(const std::string& text, const std::string& path);
 
+/// Where the runs go (docs/calibration.md, "Running on a cluster").
+struct ExecutorOptions {
+    std::string kind = "local";      ///< "local": child processes here; "slurm": a genesis job and job arrays
+    std::string partition, account;  ///< sbatch --partition, --account ("": the cluster's default)
+    int task_threads = 0;            ///< threads of each Slurm task; 0: from the run's size
+    int task_memory_mb = 0;          ///< memory limit of each Slurm task [MB]; 0: from the run's size
+    int task_time_minutes = 0;       ///< time limit of each Slurm task [min]; 0: from the run's size
+    int poll_seconds = 30;           ///< between two squeue calls (the tasks' status files are read every second)
+};
+
 struct CalibrateOptions {
     std::string file, out_dir, cache_dir;
     int jobs = 0;                      ///< parallel runs; 0: one per core
     bool progress = true;
     bool retry_failed = false;
     ExistingRun existing = ExistingRun::Refuse;
+    ExecutorOptions executor;
 };
 
 /// Runs the design (resuming: skipping finished runs), writes runs.csv as runs finish, then the ANOVA and
@@ -63,6 +74,7 @@ struct FitOptions {
     int jobs = 0;
     bool progress = true;
     ExistingRun existing = ExistingRun::Refuse;
+    ExecutorOptions executor;
 };
 
 /// `crushlab fit FILE --out DIR`: returns 0 when the fitted material meets every tolerance, 1 otherwise.

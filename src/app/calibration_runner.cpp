@@ -23,7 +23,9 @@
 #include "app/analyze.hpp"
 #include "app/progress.hpp"
 #include "app/run_lab.hpp"
+#include "app/slurm_executor.hpp"
 #include "core/error.hpp"
+#include "io/genesis_case.hpp"
 #include "io/lab_case.hpp"
 #include "io/run_directory.hpp"
 #include "io/specimen_cache.hpp"
@@ -42,8 +44,9 @@ extern "C" void note_calibration_signal(int sig) { g_calibration_signal = sig; }
 
 class PointRunner::Impl {
 public:
-    Impl(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress)
-        : c_(c), out_(out_dir), cache_(cache_dir), progress_(progress) {
+    Impl(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress,
+         const ExecutorOptions& executor)
+        : c_(c), out_(out_dir), cache_(cache_dir), progress_(progress), executor_(executor) {
         const long online = ::sysconf(_SC_NPROCESSORS_ONLN);
         const int cores = online > 0 ? static_cast<int>(online) : 1;
         jobs_ = jobs > 0 ? jobs : cores;
@@ -80,24 +83,54 @@ public:
     }
 
     /// Runs every task; done(i, outcome) as each finishes (in finishing order). Throws RunInterrupted
-    /// after a signal, once every child has stopped (they checkpoint).
+    /// after a signal, once every run has stopped (they checkpoint).
     void run(const std::vector<PointTask>& tasks, const std::function<void(std::size_t, const PointOutcome&)>& done) {
         if (tasks.empty()) return;
-        std::set<std::uint64_t> seeds;
-        for (const auto& t : tasks) seeds.insert(t.seed);
-        if (reuse_)
-            for (std::uint64_t s : seeds)
-                for (const auto& test : c_.tests) ensure_specimen(test, s);
-        struct Job { std::size_t task; std::string test; };
         std::vector<Job> queue;
         for (std::size_t i = 0; i < tasks.size(); ++i)
             for (const auto& test : c_.tests) queue.push_back({i, test});
         std::vector<PointOutcome> outcome(tasks.size());
         std::vector<int> left(tasks.size(), static_cast<int>(c_.tests.size()));
         for (auto& o : outcome) o.responses.assign(calibration_responses().size(), std::numeric_limits<double>::quiet_NaN());
-        std::map<pid_t, std::pair<Job, std::chrono::steady_clock::time_point>> running;
-        std::size_t next = 0, finished_jobs = 0;
+        std::size_t finished_jobs = 0;
         const auto start = std::chrono::steady_clock::now();
+        // One test of a task has ended with exit status code (-1: without one, for the cause given).
+        const auto ended = [&](std::size_t q, int code, double wall, const std::string& cause) {
+            const Job& job = queue[q];
+            ++finished_jobs;
+            PointOutcome& o = outcome[job.task];
+            o.wall_seconds += wall;
+            collect(tasks[job.task], job.test, code, cause, o);
+            if (--left[job.task] > 0) return;
+            done(job.task, o);
+            if (progress_) {
+                const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+                const double eta = t / static_cast<double>(finished_jobs) * static_cast<double>(queue.size() - finished_jobs);
+                std::fprintf(stderr, "[%s] %s seed %llu: %s%s | %zu of %zu tests done, ETA %s\n", format_duration(t).c_str(),
+                             tasks[job.task].label.c_str(), static_cast<unsigned long long>(tasks[job.task].seed),
+                             o.status.c_str(), describe(o).c_str(), finished_jobs, queue.size(), format_duration(eta).c_str());
+            }
+        };
+        if (executor_.kind == "slurm") run_slurm(tasks, queue, ended);
+        else run_local(tasks, queue, ended);
+    }
+
+    bool slurm() const { return executor_.kind == "slurm"; }
+    const ExecutorOptions& executor() const { return executor_; }
+
+private:
+    struct Job { std::size_t task; std::string test; };
+    using Ended = std::function<void(std::size_t, int, double, const std::string&)>;
+
+    /// Child processes of this binary, jobs_ at a time.
+    void run_local(const std::vector<PointTask>& tasks, const std::vector<Job>& queue, const Ended& ended) {
+        std::set<std::uint64_t> seeds;
+        for (const auto& t : tasks) seeds.insert(t.seed);
+        if (reuse_)
+            for (std::uint64_t s : seeds)
+                for (const auto& test : c_.tests) ensure_specimen(test, s);
+        std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
+        std::size_t next = 0;
         g_calibration_signal = 0;
         struct sigaction sa {}, old_int {}, old_term {};
         sa.sa_handler = note_calibration_signal;  // no SA_RESTART: waitpid returns on a signal
@@ -111,8 +144,8 @@ public:
         try {
             while (next < queue.size() || !running.empty()) {
                 while (g_calibration_signal == 0 && next < queue.size() && static_cast<int>(running.size()) < jobs_) {
-                    const Job& j = queue[next++];
-                    running[launch(tasks[j.task], j.test)] = {j, std::chrono::steady_clock::now()};
+                    const Job& j = queue[next];
+                    running[launch(tasks[j.task], j.test)] = {next++, std::chrono::steady_clock::now()};
                 }
                 if (g_calibration_signal != 0)
                     for (auto& [pid, job] : running) ::kill(pid, g_calibration_signal);
@@ -121,26 +154,12 @@ public:
                 if (pid < 0) continue;  // a signal: forward it above, then wait again
                 const auto it = running.find(pid);
                 if (it == running.end()) continue;
-                const Job job = it->second.first;
+                const std::size_t q = it->second.first;
                 const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
                 running.erase(it);
                 const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
                 if (code == 130 || code == 143 || g_calibration_signal != 0) continue;  // interrupted: it resumes later
-                ++finished_jobs;
-                PointOutcome& o = outcome[job.task];
-                o.wall_seconds += wall;
-                collect(tasks[job.task], job.test, code, o);
-                if (--left[job.task] == 0) {
-                    done(job.task, o);
-                    if (progress_) {
-                        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                        const double eta = t / static_cast<double>(finished_jobs) * static_cast<double>(queue.size() - finished_jobs);
-                        std::fprintf(stderr, "[%s] %s seed %llu: %s%s | %zu of %zu tests done, ETA %s\n", format_duration(t).c_str(),
-                                     tasks[job.task].label.c_str(), static_cast<unsigned long long>(tasks[job.task].seed),
-                                     o.status.c_str(), describe(o).c_str(), finished_jobs, queue.size(),
-                                     format_duration(eta).c_str());
-                    }
-                }
+                ended(q, code, wall, "");
             }
         } catch (...) {
             restore();
@@ -150,7 +169,71 @@ public:
         if (g_calibration_signal != 0) throw RunInterrupted(g_calibration_signal, 0);
     }
 
-private:
+    /// A genesis job array for the missing specimens, then one job array per test (slurm_executor.hpp).
+    /// The runs' folders are written by their tasks only; a test already complete is taken as it is.
+    void run_slurm(const std::vector<PointTask>& tasks, const std::vector<Job>& queue, const Ended& ended) {
+        std::vector<SlurmItem> items;
+        std::vector<std::size_t> job_of;  // per item: its queue entry, or npos for a specimen
+        constexpr std::size_t kSpecimen = static_cast<std::size_t>(-1);
+        if (reuse_) {
+            std::set<std::uint64_t> seeds;
+            for (const auto& t : tasks) seeds.insert(t.seed);
+            for (std::uint64_t s : seeds)
+                for (const auto& test : c_.tests) {
+                    const fs::path p = specimen_path(test, s);
+                    if (fs::exists(p)) {
+                        try {
+                            (void)read_specimen(p.string());
+                            continue;
+                        } catch (const std::exception&) {  // damaged: built again
+                        }
+                    }
+                    items.push_back({"specimens/" + p.stem().string(), "genesis", base_case_text(test, s), true, balls_of(test), true});
+                    job_of.push_back(kSpecimen);
+                }
+        }
+        for (std::size_t q = 0; q < queue.size(); ++q) {
+            const PointTask& t = tasks[queue[q].task];
+            const std::string& test = queue[q].test;
+            const fs::path summary = fs::path(out_) / "runs" / t.label / test / "summary.json";
+            if (fs::exists(summary)) {
+                try {
+                    const nlohmann::json j = nlohmann::json::parse(read_file(summary.string()));
+                    if (j.value("status", "") == "complete") {
+                        ended(q, 0, j.value("wall_seconds", 0.0), "");  // finished earlier
+                        continue;
+                    }
+                } catch (const std::exception&) {
+                }
+            }
+            items.push_back({"runs/" + t.label + "/" + test, test, case_text(t, test), false, balls_of(test), !t.retry});
+            job_of.push_back(q);
+        }
+        run_on_slurm(items, out_, cache_, executor_, progress_, [&](std::size_t i, const SlurmEnd& e) {
+            if (job_of[i] != kSpecimen) ended(job_of[i], e.code, e.wall_seconds, e.cause);
+            else if (e.code != 0 && progress_)
+                std::fprintf(stderr, "slurm: the genesis of %s failed: %s\n", items[i].name.c_str(),
+                             e.cause.empty() ? ("exit status " + std::to_string(e.code) + ", see " + items[i].name + ".log").c_str()
+                                             : e.cause.c_str());
+        });
+    }
+
+    /// The base case of a test with a genesis seed: what its shared specimen is built from.
+    std::string base_case_text(const std::string& test, std::uint64_t seed) const {
+        toml::table b = parse_toml(c_.base_text.at(test), c_.base_name.at(test));
+        set_number(b, "genesis.seed", static_cast<double>(seed), true);
+        std::ostringstream os;
+        os << b;
+        return os.str();
+    }
+
+    /// The estimated ball count of a test's specimen (the base case's vessel and ball sizes).
+    double balls_of(const std::string& test) const {
+        const LabCase lc = parse_lab_case(base_case_text(test, 1), c_.base_name.at(test));
+        return lc.genesis ? estimated_ball_count(lc.genesis->vessel, lc.genesis->ball_diameter_min_m, lc.genesis->ball_diameter_max_m)
+                          : 0.0;
+    }
+
     fs::path specimen_path(const std::string& test, std::uint64_t seed) const {
         return fs::path(out_) / "specimens" / (test + "_seed" + std::to_string(seed) + ".clb");
     }
@@ -166,11 +249,7 @@ private:
             }
         }
         fs::create_directories(p.parent_path());
-        toml::table b = parse_toml(c_.base_text.at(test), c_.base_name.at(test));
-        set_number(b, "genesis.seed", static_cast<double>(seed), true);
-        std::ostringstream os;
-        os << b;
-        const LabCase lc = parse_lab_case(os.str(), c_.base_name.at(test));
+        const LabCase lc = parse_lab_case(base_case_text(test, seed), c_.base_name.at(test));
         if (progress_) std::fprintf(stderr, "specimen for %s, seed %llu (base material; each run then sets its own)...\n",
                                     test.c_str(), static_cast<unsigned long long>(seed));
         bool from_cache = false;
@@ -214,21 +293,21 @@ private:
         return pid;
     }
 
-    void collect(const PointTask& t, const std::string& test, int code, PointOutcome& o) const {
+    void collect(const PointTask& t, const std::string& test, int code, const std::string& cause, PointOutcome& o) const {
         const fs::path summary = fs::path(out_) / "runs" / t.label / test / "summary.json";
         nlohmann::json j;
         try {
             j = nlohmann::json::parse(read_file(summary.string()));
         } catch (const std::exception&) {
         }
-        if (code == 0 && j.value("status", "") == "complete") {
+        if (code == 0 && cause.empty() && j.value("status", "") == "complete") {
             const auto get = [&](const char* key) { return j.contains(key) ? j[key].get<double>() : std::numeric_limits<double>::quiet_NaN(); };
             const auto& names = calibration_responses();
             for (std::size_t k = 0; k < names.size(); ++k)
                 if (test_of_response(names[k]) == test) o.responses[k] = get(names[k].c_str());
             return;
         }
-        std::string why = j.contains("reason") && j["reason"].is_string() ? j["reason"].get<std::string>() : "";
+        std::string why = !cause.empty() ? cause : j.contains("reason") && j["reason"].is_string() ? j["reason"].get<std::string>() : "";
         if (why.empty()) why = "exit status " + std::to_string(code) + ", see runs/" + t.label + "/" + test + ".log";
         const std::string s = std::string(code == 3 ? "failed" : code == 2 ? "refused" : "failed") + " (" + test + "): " + why;
         o.status = o.status == "complete" ? s : o.status + "; " + s;
@@ -247,15 +326,23 @@ private:
     const CalibrationSpec& c_;
     std::string out_, cache_;
     bool progress_ = true;
+    ExecutorOptions executor_;
     int jobs_ = 1, threads_ = 1;
     bool reuse_ = false;
 };
 
-PointRunner::PointRunner(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress)
-    : impl_(std::make_unique<Impl>(c, out_dir, cache_dir, jobs, progress)) {}
+PointRunner::PointRunner(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress,
+                         const ExecutorOptions& executor)
+    : impl_(std::make_unique<Impl>(c, out_dir, cache_dir, jobs, progress, executor)) {}
 PointRunner::~PointRunner() = default;
 bool PointRunner::reuse() const { return impl_->reuse(); }
 int PointRunner::jobs() const { return impl_->jobs(); }
+std::string PointRunner::describe_executor() const {
+    return impl_->slurm() ? std::string("through Slurm") : std::to_string(impl_->jobs()) + " parallel jobs";
+}
+void PointRunner::check_executor() const {
+    if (impl_->slurm()) check_slurm(impl_->executor());
+}
 std::string PointRunner::case_text(const PointTask& t, const std::string& test) const { return impl_->case_text(t, test); }
 void PointRunner::run(const std::vector<PointTask>& tasks, const std::function<void(std::size_t, const PointOutcome&)>& done) {
     impl_->run(tasks, done);

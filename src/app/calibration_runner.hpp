@@ -62,6 +62,7 @@ struct PointTask {
     std::string label;              ///< its folder under runs/
     std::vector<double> values;     ///< per factor
     std::uint64_t seed = 1;
+    bool retry = false;             ///< an earlier failed outcome is run again, not taken as it is (Slurm)
 };
 
 struct PointOutcome {
@@ -74,10 +75,15 @@ struct PointOutcome {
 /// processes, one specimen per test and seed when the packing does not depend on the factors.
 class PointRunner {
 public:
-    PointRunner(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress);
+    PointRunner(const CalibrationSpec& c, const std::string& out_dir, const std::string& cache_dir, int jobs, bool progress,
+                const ExecutorOptions& executor = {});
     ~PointRunner();
     bool reuse() const;
     int jobs() const;
+    /// "N parallel jobs" or "through Slurm", for the opening line.
+    std::string describe_executor() const;
+    /// Throws InputError when the executor cannot run here (Slurm: a missing command, an unknown partition).
+    void check_executor() const;
     /// The case text of one test of a task (validated by the caller through parse_lab_case).
     std::string case_text(const PointTask& t, const std::string& test) const;
     /// Runs every task; done(i, outcome) as each finishes (in finishing order). Throws RunInterrupted

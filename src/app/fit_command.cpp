@@ -92,12 +92,13 @@ int fit_command(const FitOptions& o) {
             design.push_back(entry.first);
         }
     }
-    PointRunner runner(c, o.out_dir, o.cache_dir, o.jobs, o.progress);
+    PointRunner runner(c, o.out_dir, o.cache_dir, o.jobs, o.progress, o.executor);
     {
         PointTask probe{"probe", {}, c.fit_seeds.front()};
         for (const auto& p : params) probe.values.push_back(p.start);
         validate_cases(runner, c, {probe});
     }
+    runner.check_executor();
     prepare_output(o.out_dir, o.existing, ".crushlab-fit", c);
     say_reuse(runner, c, o.progress);
 
@@ -126,7 +127,7 @@ int fit_command(const FitOptions& o) {
                 char label[48];
                 std::snprintf(label, sizeof label, "point_%012llx_seed%llu", static_cast<unsigned long long>(h & 0xffffffffffffull),
                               static_cast<unsigned long long>(s));
-                tasks.push_back({label, p, s});
+                tasks.push_back({label, p, s, false});
                 distinct.insert(label);
             }
         }

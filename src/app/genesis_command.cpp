@@ -9,7 +9,10 @@
 
 #include "app/progress.hpp"
 #include "core/parallel.hpp"
+#include "core/error.hpp"
 #include "io/genesis_case.hpp"
+#include "io/lab_case.hpp"
+#include "io/specimen_cache.hpp"
 #include "io/run_directory.hpp"
 #include "io/specimen_file.hpp"
 
@@ -47,7 +50,16 @@ void print_report(const Specimen& s) {
 }  // namespace
 
 void genesis_command(const GenesisOptions& o) {
-    GenesisSpec spec = load_genesis_case(o.case_path);  // InputError before any work
+    // A lab-test case builds the specimen of its [genesis] (what `calibrate --executor slurm` submits).
+    const std::string text = read_file(o.case_path);
+    GenesisSpec spec;
+    if (is_lab_case_text(text)) {
+        const LabCase lc = parse_lab_case(text, o.case_path);  // InputError before any work
+        if (!lc.genesis) throw InputError(o.case_path, 0, "test.specimen_file", "names a specimen: this case has no [genesis] to build");
+        spec = *lc.genesis;
+    } else {
+        spec = parse_genesis_case(text, o.case_path);
+    }
     if (o.seed) {
         spec.seed = *o.seed;
         spec.flat_joint.seed = *o.seed;
@@ -56,10 +68,13 @@ void genesis_command(const GenesisOptions& o) {
     std::fprintf(stderr, "crushlab genesis %s: seed %llu, %d threads\n", o.case_path.c_str(),
                  static_cast<unsigned long long>(spec.seed), thread_count());
     const auto start = std::chrono::steady_clock::now();
-    const Specimen s = run_genesis(spec, [&](const std::string& stage, const std::string& detail) {
+    const GenesisProgress say = [&](const std::string& stage, const std::string& detail) {
         const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
-    });
+    };
+    bool from_cache = false;
+    const Specimen s = o.cache_dir.empty() ? run_genesis(spec, say) : obtain_specimen(spec, o.cache_dir, say, from_cache);
+    if (from_cache) std::fprintf(stderr, "  from the specimen cache: %s\n", cached_specimen_path(spec, o.cache_dir).c_str());
     const std::filesystem::path out(o.out_path);
     if (out.has_parent_path()) make_run_directory(out.parent_path().string());
     write_specimen(o.out_path, s);

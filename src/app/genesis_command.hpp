@@ -11,9 +11,11 @@ struct GenesisOptions {
     std::string out_path;                 ///< FILE.clb; the report also goes to FILE.genesis.json
     std::optional<std::uint64_t> seed;    ///< overrides the case's seed
     int threads = 0;
+    std::string cache_dir;                ///< "": build; else take it from this specimen cache, or build and store it there
 };
 
-/// Builds the specimen of a genesis case, with a progress line per stage, and writes it.
+/// Builds the specimen of a genesis case (or of a lab-test case's [genesis]), with a progress line per
+/// stage, and writes it.
 void genesis_command(const GenesisOptions& options);
 
 /// Verifies a specimen file (checksum first) and prints its summary on stderr, or its report as JSON

@@ -2,6 +2,7 @@
 /// 2 bad input (nothing written).
 #include <csignal>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 
 #include <unistd.h>
@@ -17,10 +18,75 @@
 #include "app/paper.hpp"
 #include "app/run_case.hpp"
 #include "app/run_lab.hpp"
+#include "app/slurm_executor.hpp"
 #include "core/error.hpp"
 #include "io/case_file.hpp"
 #include "io/lab_case.hpp"
 #include "io/run_directory.hpp"
+
+namespace {
+
+/// "1500" (MB), or a number with K, M, G or T: megabytes, for --task-memory.
+std::string megabytes(std::string& v) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+        x = std::stod(v, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = used ? v.substr(used) : "";
+    const double scale = unit.empty() || unit == "M" || unit == "m" ? 1.0 : unit == "K" || unit == "k" ? 1.0 / 1024
+                         : unit == "G" || unit == "g" ? 1024.0 : unit == "T" || unit == "t" ? 1024.0 * 1024 : -1.0;
+    if (!used || scale < 0 || !(x * scale >= 1) || x * scale > 1e9)
+        return v + " is not a memory size: give megabytes (1500) or a number with K, M, G or T (2G), at least 1 MB";
+    v = std::to_string(static_cast<long long>(std::ceil(x * scale)));
+    return "";
+}
+
+/// Minutes, "H:MM:SS" or "D-HH:MM:SS" (Slurm's forms): minutes, for --task-time.
+std::string minutes(std::string& v) {
+    long long d = 0, h = 0, m = 0, sec = 0;
+    char tail = 0;
+    bool ok = false;
+    if (std::sscanf(v.c_str(), "%lld-%lld:%lld:%lld%c", &d, &h, &m, &sec, &tail) == 4) ok = true;
+    else if (d = 0; std::sscanf(v.c_str(), "%lld:%lld:%lld%c", &h, &m, &sec, &tail) == 3) ok = true;
+    else if (h = 0, sec = 0; std::sscanf(v.c_str(), "%lld%c", &m, &tail) == 1) ok = true;
+    const long long total = d * 1440 + h * 60 + m + (sec > 0 ? 1 : 0);
+    if (!ok || d < 0 || h < 0 || m < 0 || sec < 0 || sec > 59 || ((d > 0 || h > 0 || sec > 0) && (m > 59 || (d > 0 && h > 23))) ||
+        total < 1 || total > 525600)
+        return v + " is not a time limit: give minutes (90), H:MM:SS (1:30:00) or D-HH:MM:SS (2-00:00:00), between 1 minute and a year";
+    v = std::to_string(total);
+    return "";
+}
+
+/// --executor and the Slurm options of calibrate, fit and paper.
+void add_executor_options(CLI::App* app, crushlab::ExecutorOptions& e) {
+    app->add_option("--executor", e.kind,
+                    "Where the runs go: local (child processes here, the default) or slurm (a genesis job, then job arrays)")
+        ->check(CLI::IsMember({"local", "slurm"}));
+    app->add_option("--partition", e.partition, "--executor slurm: the partition (sbatch --partition; default: the cluster's)");
+    app->add_option("--account", e.account, "--executor slurm: the account (sbatch --account)");
+    app->add_option("--task-threads", e.task_threads, "--executor slurm: threads of each task (default: one per 50,000 balls, up to 8)")
+        ->check(CLI::Range(1, 1024));
+    app->add_option("--task-memory", e.task_memory_mb,
+                    "--executor slurm: memory limit of each task, MB or with K/M/G/T (default: 256 MB + 12 kB a ball)")
+        ->transform(CLI::Validator(megabytes, "SIZE"));
+    app->add_option("--task-time", e.task_time_minutes,
+                    "--executor slurm: time limit of each task, minutes, H:MM:SS or D-HH:MM:SS (default: from the run's size)")
+        ->transform(CLI::Validator(minutes, "TIME"));
+    app->add_option("--poll", e.poll_seconds, "--executor slurm: seconds between two squeue calls (default 30)")->check(CLI::Range(1, 3600));
+}
+
+/// The Slurm options are refused without --executor slurm.
+void check_executor_options(const CLI::App* app, const crushlab::ExecutorOptions& e) {
+    if (e.kind == "slurm") return;
+    for (const char* name : {"--partition", "--account", "--task-threads", "--task-memory", "--task-time", "--poll"})
+        if (app->count(name))
+            throw crushlab::InputError("", 0, name, "is an option of --executor slurm: give --executor slurm, or leave it out");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace crushlab;
@@ -64,6 +130,7 @@ int main(int argc, char** argv) {
     paper->add_flag("--resume", paper_resume, "Skip every sub-run whose summary says complete")->excludes(paper_force_option);
     paper->add_option("--cache", paper_options.cache_dir, "Specimen cache folder");
     paper->add_flag("--quiet", quiet, "No progress lines");
+    add_executor_options(paper, paper_options.executor);
 
     BenchOptions bench_options;
     CLI::App* bench = app.add_subcommand("bench", "Measure step throughput on a dense random packing (JSON on stdout)");
@@ -103,6 +170,8 @@ int main(int argc, char** argv) {
     genesis->add_option("--out", genesis_options.out_path, "Specimen file to write (.clb)")->required();
     CLI::Option* seed_option = genesis->add_option("--seed", genesis_seed, "Override the case's seed");
     genesis->add_option("--threads", genesis_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    genesis->add_option("--cache", genesis_options.cache_dir,
+                        "Take the specimen from this specimen cache when it is there, and store it there when built");
 
     std::string info_path;
     bool info_json = false;
@@ -122,6 +191,7 @@ int main(int argc, char** argv) {
     calibrate->add_flag("--retry-failed", calibrate_options.retry_failed, "With --resume: run the failed runs again");
     calibrate->add_option("--cache", calibrate_options.cache_dir, "Specimen cache folder");
     calibrate->add_flag("--quiet", quiet, "No progress lines");
+    add_executor_options(calibrate, calibrate_options.executor);
 
     std::string anova_runs, anova_out;
     double anova_alpha = 0.05;
@@ -142,6 +212,7 @@ int main(int argc, char** argv) {
     fit->add_flag("--resume", fit_resume, "Continue: finished runs are replayed from their summaries")->excludes(fit_force_option);
     fit->add_option("--cache", fit_options.cache_dir, "Specimen cache folder");
     fit->add_flag("--quiet", quiet, "No progress lines");
+    add_executor_options(fit, fit_options.executor);
 
     std::string analyze_dir;
     CLI::App* analyze = app.add_subcommand("analyze", "Recompute the breakage analysis and plots of a finished lab-test run");
@@ -191,6 +262,7 @@ int main(int argc, char** argv) {
                 return 3;
             }
         } else if (*calibrate || *fit) {
+            check_executor_options(*calibrate ? calibrate : fit, *calibrate ? calibrate_options.executor : fit_options.executor);
             try {
                 if (*calibrate) {
                     calibrate_options.progress = !quiet;
@@ -213,9 +285,17 @@ int main(int argc, char** argv) {
         } else if (*anova) {
             anova_command(anova_runs, anova_out, anova_alpha, !quiet);
         } else if (*paper) {
+            check_executor_options(paper, paper_options.executor);
+            if (paper_options.executor.kind == "slurm") check_slurm(paper_options.executor);
             paper_options.progress = !quiet;
             paper_options.existing = policy(paper_force, paper_resume);
-            paper_command(paper_options);
+            try {
+                paper_command(paper_options);
+            } catch (const RunInterrupted& e) {
+                std::fprintf(stderr, "\ncrushlab: paper interrupted by %s; finished runs are kept and running ones checkpointed. "
+                                     "Resume with --resume and the same options\n", e.signal == SIGINT ? "SIGINT" : "SIGTERM");
+                return 128 + e.signal;
+            }
         } else if (*genesis) {
             if (*seed_option) genesis_options.seed = genesis_seed;
             genesis_command(genesis_options);

@@ -14,7 +14,11 @@
 #include "app/embedded.hpp"
 #include "app/progress.hpp"
 #include "app/run_lab.hpp"
+#include "app/slurm_executor.hpp"
 #include "core/error.hpp"
+#include "io/genesis_case.hpp"
+#include "io/lab_case.hpp"
+#include "io/run_directory.hpp"
 
 namespace crushlab {
 namespace {
@@ -297,12 +301,71 @@ std::string paper_report(const nlohmann::json& summaries, const nlohmann::json& 
 
 namespace {
 
+/// The three tests of one genesis seed through Slurm (docs/calibration.md, "Running on a cluster"): the UCS
+/// and the Brazilian test as array tasks, then the ball–plane test, whose Hertz curve needs the UCS's E and
+/// ν. Each task writes its run directory, log, status and plots; the collector reads the summaries.
+nlohmann::json run_paper_seed_on_slurm(const std::filesystem::path& dir, std::uint64_t seed, const PaperOptions& o) {
+    namespace fs = std::filesystem;
+    nlohmann::json summaries;
+    const auto summary_of = [&](const std::string& test) {
+        try {
+            const nlohmann::json j = nlohmann::json::parse(read_file((dir / test / "summary.json").string()));
+            if (j.value("status", "") == "complete") return j;
+        } catch (const std::exception&) {
+        }
+        return nlohmann::json();
+    };
+    const auto run = [&](const std::vector<std::string>& tests) {
+        std::vector<SlurmItem> items;
+        for (const std::string& test : tests) {
+            std::string text = paper_case_text(test, o.quick, seed);
+            if (test == "ball_plane" && num(summaries["ucs"], "young_modulus_pa") > 0.0) {
+                text = replace_line(text, "hertz_young_modulus_pa", fmt("%.6g", num(summaries["ucs"], "young_modulus_pa")));
+                text = replace_line(text, "hertz_poisson_ratio", fmt("%.4f", num(summaries["ucs"], "poisson_ratio")));
+            }
+            const std::string case_path = (dir / "cases" / (test + ".toml")).string();
+            write_file_atomic(case_path, text);
+            const LabCase c = parse_lab_case(text, case_path);
+            if (o.existing == ExistingRun::Replace) fs::remove_all(dir / test);
+            else if (!summary_of(test).is_null()) continue;  // complete: taken as it is
+            const double balls = c.genesis ? estimated_ball_count(c.genesis->vessel, c.genesis->ball_diameter_min_m,
+                                                                  c.genesis->ball_diameter_max_m)
+                                           : 0.0;
+            items.push_back({test, test, text, false, balls, false});
+        }
+        if (o.progress && !items.empty())
+            std::fprintf(stderr, "== crushlab paper%s: %zu test(s) through Slurm ==\n", o.quick ? " (quick)" : "", items.size());
+        run_on_slurm(items, dir.string(), o.cache_dir, o.executor, o.progress, [&](std::size_t i, const SlurmEnd& e) {
+            if (o.progress)
+                std::fprintf(stderr, "crushlab paper: %s ended with exit status %d%s%s\n", items[i].name.c_str(), e.code,
+                             e.cause.empty() ? "" : ": ", e.cause.c_str());
+        });
+        for (const std::string& test : tests) {
+            summaries[test] = summary_of(test);
+            if (summaries[test].is_null())
+                throw std::runtime_error("the " + test + " run did not complete through Slurm: see " + (dir / (test + ".log")).string() +
+                                         " and " + (dir / "slurm" / "logs").string() + "; --resume submits it again");
+        }
+    };
+    run({"ucs", "brazilian"});
+    run({"ball_plane"});
+    return summaries;
+}
+
 /// The three tests of one genesis seed into dir (cases/, ucs/, brazilian/, ball_plane/, report.md).
 PaperSeedRun run_paper_seed(const std::filesystem::path& dir, std::uint64_t seed, const PaperOptions& o,
                             const nlohmann::json& targets, bool& plots) {
     namespace fs = std::filesystem;
     fs::create_directories(dir / "cases");
     nlohmann::json summaries;
+    if (o.executor.kind == "slurm") {
+        summaries = run_paper_seed_on_slurm(dir, seed, o);
+        // The tasks drew their runs' plots (when matplotlib is there).
+        plots = true;
+        for (const char* test : kTests) plots = plots && fs::exists(dir / test / "plots" / "curve.png");
+        write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick, plots));
+        return {"seed " + std::to_string(seed), "seed-" + std::to_string(seed) + "/", summaries};
+    }
     for (const char* test : kTests) {
         std::string text = paper_case_text(test, o.quick, seed);
         // The ball–plane test's Hertz curve takes the material's E and ν as this run's UCS measured them.

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/calibrate.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
@@ -21,6 +22,8 @@ struct PaperOptions {
     std::string cache_dir;
     ExistingRun existing = ExistingRun::Refuse;
     bool progress = true;
+    /// local: the three runs in this process; slurm: as job array tasks (docs/calibration.md, "Running on a cluster")
+    ExecutorOptions executor;
 };
 
 /// Writes out_dir/cases/*.toml (what ran), out_dir/{ucs,brazilian,ball_plane}/ and out_dir/report.md; with

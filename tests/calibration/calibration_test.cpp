@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/slurm_executor.hpp"
 #include "calibration/anova.hpp"
 #include "calibration/design.hpp"
 #include "calibration/fit.hpp"
@@ -313,6 +314,39 @@ TEST(Fit, StopsAtTheBoundsWhenTheTargetIsOutOfReach) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// The Slurm executor's task limits (the runs through Slurm: slurm_slow_test.cpp)
+
+TEST(SlurmLimits, FollowTheSpecimensSizeAsDocumentedAndGiveWayToTheOptions) {
+    // docs/calibration.md's worked plan, by hand from the documented rule: threads ceil(balls / 50,000) in
+    // [1, 8], memory ceil(256 + 0.012 balls) MB, time 10 + ceil(3 t1 / sqrt(threads) / 60) min with
+    // t1 = T_ref (balls / N_ref)^(4/3) (UCS 5,900 s at 105,337 balls: t1 = 5,779 s for 103,716.5 balls).
+    const ExecutorOptions defaults;
+    const SlurmLimits ucs = slurm_limits("ucs", 103716.5, defaults);
+    EXPECT_EQ(ucs.threads, 3);
+    EXPECT_EQ(ucs.memory_mb, 1501);
+    EXPECT_EQ(ucs.time_minutes, 177);
+    const SlurmLimits disk = slurm_limits("brazilian", 51858.25, defaults);  // t1 = 940 s
+    EXPECT_EQ(disk.threads, 2);
+    EXPECT_EQ(disk.memory_mb, 879);
+    EXPECT_EQ(disk.time_minutes, 44);
+    const SlurmLimits genesis = slurm_limits("genesis", 103716.5, defaults);  // t1 = 882 s
+    EXPECT_EQ(genesis.time_minutes, 36);
+    const SlurmLimits tiny = slurm_limits("brazilian", 400, defaults);  // t1 = 1.4 s: the 10 minutes and one
+    EXPECT_EQ(tiny.threads, 1);
+    EXPECT_EQ(tiny.memory_mb, 261);
+    EXPECT_EQ(tiny.time_minutes, 11);
+    EXPECT_EQ(slurm_limits("ucs", 5e6, defaults).threads, 8);
+    ExecutorOptions given;
+    given.task_threads = 4;
+    given.task_memory_mb = 2048;
+    given.task_time_minutes = 90;
+    const SlurmLimits set = slurm_limits("ucs", 103716.5, given);
+    EXPECT_EQ(set.threads, 4);
+    EXPECT_EQ(set.memory_mb, 2048);
+    EXPECT_EQ(set.time_minutes, 90);
+}
+
+// ---------------------------------------------------------------------------------------------------
 // The command line
 
 class CalibrateCli : public test::FolderTest {
@@ -369,6 +403,26 @@ levels = [2e7, 3e7, 6e7]
         EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << what << ": " << r.err;
         EXPECT_NE(r.err.find(key), std::string::npos) << what << ": " << r.err;
         EXPECT_FALSE(fs::exists(dir_ / "out")) << what << ": something was written";
+    }
+}
+
+TEST_F(CalibrateCli, ExecutorOptionsAreRefusedWithExitTwoNamingTheOption) {
+    const fs::path f = write("tiny.toml", kTiny);
+    const std::string out = " --out " + (dir_ / "out").string();
+    const std::vector<std::tuple<std::string, std::string, std::string>> cases{
+        {"unknown executor", "--executor pbs", "pbs not in"},
+        {"slurm option without slurm", "--partition gpu", "'--partition': is an option of --executor slurm"},
+        {"bad memory", "--executor slurm --task-memory 2X", "2X is not a memory size"},
+        {"bad time", "--executor slurm --task-time 1:75:00", "1:75:00 is not a time limit"},
+        {"no threads", "--executor slurm --task-threads 0", "--task-threads"},
+    };
+    for (const auto& [what, options, message] : cases) {
+        for (const std::string command : {"calibrate", "fit"}) {
+            const auto r = test::crushlab(command + " " + f.string() + out + " " + options, dir_);
+            EXPECT_EQ(r.status, 2) << command << ", " << what << ": " << r.err;
+            EXPECT_NE(r.err.find(message), std::string::npos) << command << ", " << what << ": " << r.err;
+            EXPECT_FALSE(fs::exists(dir_ / "out")) << command << ", " << what << ": something was written";
+        }
     }
 }
 
