@@ -1,4 +1,5 @@
 #include "app/calibration_runner.hpp"
+#include "app/stop_signals.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -132,15 +133,8 @@ private:
         std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
         std::size_t next = 0;
         g_calibration_signal = 0;
-        struct sigaction sa {}, old_int {}, old_term {};
-        sa.sa_handler = note_calibration_signal;  // no SA_RESTART: waitpid returns on a signal
-        sigemptyset(&sa.sa_mask);
-        ::sigaction(SIGINT, &sa, &old_int);
-        ::sigaction(SIGTERM, &sa, &old_term);
-        const auto restore = [&] {
-            ::sigaction(SIGINT, &old_int, nullptr);
-            ::sigaction(SIGTERM, &old_term, nullptr);
-        };
+        StopSignals signals(note_calibration_signal);  // waitpid returns on a signal
+        const auto restore = [&] { signals.restore(); };
         try {
             while (next < queue.size() || !running.empty()) {
                 while (g_calibration_signal == 0 && next < queue.size() && static_cast<int>(running.size()) < jobs_) {

@@ -1,4 +1,5 @@
 #include "app/slurm_executor.hpp"
+#include "app/stop_signals.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -429,15 +430,8 @@ void run_on_slurm(const std::vector<SlurmItem>& items, const std::string& out_di
 
     // Collection: status files every second, squeue every poll_seconds; a signal cancels the jobs.
     g_slurm_signal = 0;
-    struct sigaction sa {}, old_int {}, old_term {};
-    sa.sa_handler = note_slurm_signal;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGINT, &sa, &old_int);
-    ::sigaction(SIGTERM, &sa, &old_term);
-    const auto restore = [&] {
-        ::sigaction(SIGINT, &old_int, nullptr);
-        ::sigaction(SIGTERM, &old_term, nullptr);
-    };
+    StopSignals signals(note_slurm_signal);
+    const auto restore = [&] { signals.restore(); };
     const auto open_names = [&] {
         std::set<std::string> names;
         for (std::size_t i = 0; i < items.size(); ++i)

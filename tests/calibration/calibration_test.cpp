@@ -22,6 +22,7 @@
 #include "io/calibration_files.hpp"
 #include "core/error.hpp"
 #include "support/command.hpp"
+#include "support/tiny_calibration.hpp"
 
 namespace {
 
@@ -354,22 +355,7 @@ protected:
     CalibrateCli() : FolderTest("crushlab_calibrate_") {}
 };
 
-/// A small calibration: L9, two factors on 12 x 6.5 mm Brazilian disks (a few seconds per run).
-const std::string kTiny = R"(title = "tiny"
-[design]
-array = "L9"
-seeds = [1]
-tests = ["brazilian"]
-[specimen]
-brazilian_diameter_m = 0.012
-brazilian_height_m = 0.0065
-[[factor]]
-key = "flat_joint.effective_modulus_pa"
-levels = [6e9, 8e9, 10e9]
-[[factor]]
-key = "flat_joint.bond_tensile_strength_pa"
-levels = [3e6, 4e6, 5e6]
-)";
+const std::string& kTiny = crushlab::test::kTinyCalibration;
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
     const auto at = s.find(from);

@@ -17,28 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "support/command.hpp"
+#include "support/tiny_calibration.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-/// The L9 design on 12 x 6.5 mm Brazilian disks (a few seconds a run), as in the default suite's
-/// CalibrateCli tests.
-const std::string kTiny = R"(title = "tiny, through slurm"
-[design]
-array = "L9"
-seeds = [1]
-tests = ["brazilian"]
-[specimen]
-brazilian_diameter_m = 0.012
-brazilian_height_m = 0.0065
-[[factor]]
-key = "flat_joint.effective_modulus_pa"
-levels = [6e9, 8e9, 10e9]
-[[factor]]
-key = "flat_joint.bond_tensile_strength_pa"
-levels = [3e6, 4e6, 5e6]
-)";
+const std::string& kTiny = crushlab::test::kTinyCalibration;
 
 /// runs.csv without its wall-time column.
 std::string without_wall_time(const fs::path& p) {
