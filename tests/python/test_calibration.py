@@ -12,22 +12,9 @@ from conftest import EXE, cli
 # Taguchi's L9, columns 1-3 (the standard table; crushlab's column 4 uses another of its level labellings).
 L9_FIRST_THREE = [[1, 1, 1], [1, 2, 2], [1, 3, 3], [2, 1, 2], [2, 2, 3], [2, 3, 1], [3, 1, 3], [3, 2, 1], [3, 3, 2]]
 
-# A small calibration: L9, two factors on 12 x 6.5 mm Brazilian disks (a few seconds a run).
-TINY = """title = "tiny"
-[design]
-array = "L9"
-seeds = [1]
-tests = ["brazilian"]
-[specimen]
-brazilian_diameter_m = 0.012
-brazilian_height_m = 0.0065
-[[factor]]
-key = "flat_joint.effective_modulus_pa"
-levels = [6e9, 8e9, 10e9]
-[[factor]]
-key = "flat_joint.bond_tensile_strength_pa"
-levels = [3e6, 4e6, 5e6]
-"""
+# A small calibration: L9, two factors on 12 x 6.5 mm Brazilian disks (a few seconds a run), the C++ tests' own.
+with open(os.path.join(os.path.dirname(__file__), "..", "support", "tiny_calibration.toml")) as f:
+    TINY = f.read()
 
 
 def test_the_designs_are_orthogonal_arrays():
