@@ -79,6 +79,7 @@ add_library(crushlab_lib
   src/model/ball_store.cpp
   src/model/wall.cpp
   src/model/contact_table.cpp
+  src/contact/bonded_model.cpp
   src/contact/flat_joint_geometry.cpp
   src/contact/flat_joint.cpp
   src/contact/flat_joint_parameters.cpp
@@ -91,6 +92,7 @@ add_library(crushlab_lib
   src/engine/state.cpp
   src/engine/joints.cpp
   src/engine/parallel_bonds.cpp
+  src/engine/bonded_model.cpp
   src/engine/integrate_kernel.cpp
   src/genesis/random_packing.cpp
   src/genesis/genesis.cpp
@@ -113,7 +115,7 @@ add_library(crushlab_lib
   src/analysis/cone_core.cpp
   src/analysis/breakage.cpp
   src/lab/curves.cpp
-  src/lab/lab_test.cpp
+  src/lab/lab_procedure.cpp
   src/calibration/design.cpp
   src/calibration/anova.cpp
   src/calibration/runs_table.cpp

@@ -19,6 +19,7 @@ add_executable(crushlab_tests
   engine/intact_kernel_test.cpp
   engine/linear_kernel_test.cpp
   genesis/genesis_test.cpp
+  genesis/bonded_model_test.cpp
   engine/prescribed_motion_test.cpp
   verification/collision_test.cpp
   verification/settling_test.cpp
@@ -34,7 +35,7 @@ add_executable(crushlab_tests
   analysis/cone_core_test.cpp
   analysis/breakage_test.cpp
   lab/curves_test.cpp
-  lab/lab_test_test.cpp
+  lab/lab_procedure_test.cpp
   lab/paper_report_test.cpp
   calibration/calibration_test.cpp
 )

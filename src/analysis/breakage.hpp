@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/cone_core.hpp"
-#include "contact/flat_joint.hpp"
+#include "contact/bonded_model.hpp"
 #include "core/vec3.hpp"
 #include "model/ball_store.hpp"
 
@@ -43,7 +43,7 @@ CrackStatistics crack_statistics(const std::vector<CrackRecord>& cracks);
 /// elements, active) and which are whole.
 struct SnapshotState {
     BallStore balls;
-    JointTable joints;
+    BondedPairs joints;
     std::map<std::uint64_t, std::uint32_t> index;  ///< ball id → index
     std::vector<std::pair<std::uint32_t, std::uint32_t>> intact;
     std::vector<std::uint8_t> whole;  ///< per joint row: 1 when active with every element bonded

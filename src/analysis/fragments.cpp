@@ -27,7 +27,7 @@ double FragmentAnalysis::mass_fraction(std::size_t k) const {
     return k < fragments.size() && total_mass_kg > 0 ? fragments[k].mass_kg / total_mass_kg : 0.0;
 }
 
-FragmentAnalysis find_fragments(const BallStore& balls, const JointTable& joints) {
+FragmentAnalysis find_fragments(const BallStore& balls, const BondedPairs& joints) {
     const std::size_t n = balls.size();
     std::vector<std::size_t> parent(n);
     std::iota(parent.begin(), parent.end(), std::size_t{0});

@@ -1,10 +1,10 @@
 #pragma once
-/// \file Fragments (docs/lab-tests.md): connected sets of balls linked by joints that still have at
-/// least one bonded element.
+/// \file Fragments (docs/lab-tests.md): connected sets of balls linked by bonded pairs (joints, bonds)
+/// that still have at least one bonded element.
 #include <cstdint>
 #include <vector>
 
-#include "contact/flat_joint.hpp"
+#include "contact/bonded_model.hpp"
 #include "model/ball_store.hpp"
 
 namespace crushlab {
@@ -27,8 +27,8 @@ struct FragmentAnalysis {
     double mass_fraction(std::size_t k) const;
 };
 
-/// The fragments of the present state: a joint links its balls while it is active and has a bonded
-/// element. A ball without such a joint is a fragment of its own.
-FragmentAnalysis find_fragments(const BallStore& balls, const JointTable& joints);
+/// The fragments of the present state: a bonded pair (a flat joint, a parallel bond) links its balls while
+/// it is active and has a bonded element. A ball without such a pair is a fragment of its own.
+FragmentAnalysis find_fragments(const BallStore& balls, const BondedPairs& joints);
 
 }  // namespace crushlab

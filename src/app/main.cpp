@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
     CLI::Option* paper_force_option = paper->add_flag("--force", paper_force, "Replace existing sub-runs");
     paper->add_flag("--resume", paper_resume, "Skip every sub-run whose summary says complete")->excludes(paper_force_option);
     paper->add_option("--cache", paper_options.cache_dir, "Specimen cache folder");
+    paper->add_option("--material", paper_options.material_file,
+                      "Material file ([flat_joint], or [parallel_bond] with [linear]) in place of the paper's Table 3");
     paper->add_flag("--quiet", quiet, "No progress lines");
     add_executor_options(paper, paper_options.executor);
 

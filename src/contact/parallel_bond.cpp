@@ -169,4 +169,24 @@ ParallelBondStepResult parallel_bond_step(ParallelBond& b, const ParallelBondKin
     return result;
 }
 
+void reassign_parallel_bond_material(ParallelBondTable& t, const ParallelBondParams& from, const ParallelBondParams& to) {
+    const double normal = to.bond_effective_modulus_pa / from.bond_effective_modulus_pa;
+    const double shear = normal * from.bond_stiffness_ratio / to.bond_stiffness_ratio;
+    const auto scaled = [](double value, double mean_from, double mean_to) {
+        return mean_from > 0.0 ? value * (mean_to / mean_from) : mean_to;
+    };
+    const double tan_phi = std::tan(to.bond_friction_angle_deg * std::numbers::pi / 180.0);
+    for (ParallelBond& b : t.bond) {
+        b.bond_normal_stiffness_pa_per_m *= normal;
+        b.bond_shear_stiffness_pa_per_m *= shear;
+        b.bond_normal_force_n *= normal;
+        b.bond_bending_moment_n_m = b.bond_bending_moment_n_m * normal;
+        b.bond_shear_force_n = b.bond_shear_force_n * shear;
+        b.bond_twist_moment_n_m *= shear;
+        b.tensile_strength_pa = scaled(b.tensile_strength_pa, from.bond_tensile_strength_pa, to.bond_tensile_strength_pa);
+        b.cohesion_pa = scaled(b.cohesion_pa, from.bond_cohesion_pa, to.bond_cohesion_pa);
+        b.tan_friction_angle = tan_phi;
+    }
+}
+
 }  // namespace crushlab

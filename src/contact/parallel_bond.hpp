@@ -156,4 +156,10 @@ struct ParallelBondTable {
     std::size_t size() const { return bond.size(); }
 };
 
+/// Gives a table built with law `from` the law `to` (as reassign_joint_material for flat joints,
+/// docs/calibration.md §3): k̄_n scales with Ē* and with it F̄_n and M̄_b, k̄_s = k̄_n/κ̄* and with it F̄_s and
+/// M̄_t, so that every bond keeps its displacements; strengths scale with their means (exactly the new mean
+/// when the old one is zero); tan φ̄ is set. The linear part is not touched (it is the linear contact's).
+void reassign_parallel_bond_material(ParallelBondTable& t, const ParallelBondParams& from, const ParallelBondParams& to);
+
 }  // namespace crushlab

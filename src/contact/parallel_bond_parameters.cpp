@@ -21,11 +21,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // key, unit, kind, lo, hi, lo_open, hi_open, required, default, default_from, choices, material, get, set
 const ParallelBondParameter kTable[] = {
-    {"bond_effective_modulus_pa", "Pa", K::Real, 0, kInf, true, false, true, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_effective_modulus_pa)},
-    {"bond_stiffness_ratio", "", K::Real, 0, kInf, true, false, true, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_stiffness_ratio)},
-    {"bond_tensile_strength_pa", "Pa", K::Real, 0, kInf, false, false, true, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_tensile_strength_pa)},
-    {"bond_cohesion_pa", "Pa", K::Real, 0, kInf, false, false, true, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_cohesion_pa)},
-    {"bond_friction_angle_deg", "deg", K::Real, 0, 90, false, true, true, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_friction_angle_deg)},
+    {"bond_effective_modulus_pa", "Pa", K::Real, 0, kInf, true, false, true, 0, nullptr, nullptr, true, CRUSHLAB_LAW(bond_effective_modulus_pa)},
+    {"bond_stiffness_ratio", "", K::Real, 0, kInf, true, false, true, 0, nullptr, nullptr, true, CRUSHLAB_LAW(bond_stiffness_ratio)},
+    {"bond_tensile_strength_pa", "Pa", K::Real, 0, kInf, false, false, true, 0, nullptr, nullptr, true, CRUSHLAB_LAW(bond_tensile_strength_pa)},
+    {"bond_cohesion_pa", "Pa", K::Real, 0, kInf, false, false, true, 0, nullptr, nullptr, true, CRUSHLAB_LAW(bond_cohesion_pa)},
+    {"bond_friction_angle_deg", "deg", K::Real, 0, 90, false, true, true, 0, nullptr, nullptr, true, CRUSHLAB_LAW(bond_friction_angle_deg)},
     {"bond_tensile_strength_std_pa", "Pa", K::Real, 0, kInf, false, false, false, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_tensile_strength_std_pa)},
     {"bond_cohesion_std_pa", "Pa", K::Real, 0, kInf, false, false, false, 0, nullptr, nullptr, false, CRUSHLAB_LAW(bond_cohesion_std_pa)},
     {"radius_multiplier", "", K::Real, 0, kInf, true, false, false, 1, nullptr, nullptr, false, CRUSHLAB_LAW(radius_multiplier)},

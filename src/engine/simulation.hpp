@@ -4,9 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "contact/flat_joint.hpp"
-#include "contact/linear.hpp"
-#include "contact/parallel_bond.hpp"
+#include "contact/bonded_model.hpp"
 #include "model/ball_store.hpp"
 #include "model/contact_table.hpp"
 #include "model/wall.hpp"
@@ -127,6 +125,14 @@ public:
     const ParallelBondTable& parallel_bonds() const { return bonds_; }
     /// The parallel bonds' setup, its law's linear part set to the linear contact's.
     const ParallelBondSetup& parallel_bond_setup() const { return bond_setup_; }
+    /// Installs the material's bonds (install_flat_joints or install_parallel_bonds); the linear contact
+    /// must already be material.linear(). Returns the number installed.
+    std::size_t install_bonds(const BondedMaterial& material);
+    /// The model whose bonds are installed (flat joints when none are).
+    BondedModel bonded_model() const { return bonds_.size() > 0 ? BondedModel::ParallelBond : BondedModel::FlatJoint; }
+    /// Every installed bonded pair, model-independent (docs/architecture.md): the lab tests' split check,
+    /// the fragments, the joints' CSV and VTK files read this. with_forces: also each pair's normal force.
+    BondedPairs bonded_pairs(bool with_forces = false) const;
     /// Strain energy held by the intact parallel bonds [J].
     double parallel_bond_energy_j() const;
     /// The element breaks of the last step, in (joint, element) order, then the parallel-bond breaks in

@@ -199,7 +199,8 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
         if (progress) progress(stage, detail);
     };
     SimulationSettings settings;
-    settings.linear = {s.flat_joint.effective_modulus_pa, s.flat_joint.stiffness_ratio, 0.0};  // friction off
+    settings.linear = s.material().linear();
+    settings.linear.friction = 0.0;  // packing is frictionless
     settings.damping = 0.7;
     settings.skin_m = 0.1 * s.ball_diameter_min_m;
     Simulation sim(settings);
@@ -274,11 +275,12 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
         out_scale = scale;
     }
 
-    // Bonding: every pair with gap ≤ g_i gets a stress-free flat joint; later contacts are frictional.
-    sim.settings().linear.friction = s.flat_joint.friction;
+    // Bonding: every pair with gap ≤ g_i gets a stress-free flat joint (the global layout: a run turns it)
+    // or parallel bond; later contacts are frictional.
+    sim.settings().linear.friction = s.material().linear().friction;
     zero_velocities(sim);
-    const std::size_t joints = sim.install_flat_joints(s.flat_joint);  // the global layout: a run turns it
-    say("bonding", std::to_string(joints) + " flat joints");
+    const std::size_t joints = sim.install_bonds(s.material());
+    say("bonding", std::to_string(joints) + (s.model == BondedModel::FlatJoint ? " flat joints" : " parallel bonds"));
     double residual = 0.0;
     if (!imported) {
         sim.make_wall_contacts_stress_free();  // the vessel's push vanishes with the packing's (our choice)
@@ -298,9 +300,12 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     for (std::size_t i = 0; i < b.size(); ++i) b.set_density(i, ball_density);
 
     Specimen out;
+    out.model = s.model;
     out.material = s.flat_joint;
+    out.parallel_bond = sim.parallel_bond_setup();
     out.vessel = s.vessel;
     out.joints = sim.joints();
+    out.bonds = sim.parallel_bonds();
     out.balls.resize(b.size());
     for (std::size_t i = 0; i < b.size(); ++i) {
         BallSpec& ball = out.balls[i];
@@ -321,6 +326,17 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     r.seed = s.seed;
     r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     return out;
+}
+
+void adopt_specimen_bonds(Simulation& sim, const Specimen& s) {
+    if (s.model == BondedModel::FlatJoint) sim.adopt_flat_joints(s.joints, s.material);
+    else sim.adopt_parallel_bonds(s.bonds, s.parallel_bond);
+}
+
+LinearParams specimen_linear(const Specimen& s) { return BondedMaterial{s.model, s.material, s.parallel_bond}.linear(); }
+
+std::size_t specimen_bond_count(const Specimen& s) {
+    return s.model == BondedModel::FlatJoint ? s.joints.size() : s.bonds.size();
 }
 
 }  // namespace crushlab

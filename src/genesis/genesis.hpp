@@ -1,13 +1,13 @@
 #pragma once
 /// \file Specimen genesis (docs/genesis.md): vessel → cloud → packing → radius scaling to the material
-/// pressure → flat-joint bonding → release, with the genesis report.
+/// pressure → bonding (flat joints or parallel bonds) → release, with the genesis report.
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "contact/flat_joint.hpp"
+#include "contact/bonded_model.hpp"
 #include "core/vec3.hpp"
 #include "model/ball_store.hpp"
 
@@ -36,10 +36,14 @@ struct GenesisSpec {
     double material_pressure_pa = 1e5;       ///< P_m of the radius scaling
     double pressure_tolerance = 0.01;        ///< relative
     double equilibrium_ratio = 1e-2;         ///< mean unbalanced force / mean contact force at equilibrium
-    FlatJointParams flat_joint;              ///< the material (its E*, κ* also drive packing, frictionless)
+    BondedModel model = BondedModel::FlatJoint;  ///< which model bonds the specimen
+    FlatJointParams flat_joint;              ///< model FlatJoint: the material (its E*, κ* also drive packing)
+    ParallelBondSetup parallel_bond;         ///< model ParallelBond: the bonds, with the linear part's E*, κ*, μ
+                                             ///< in its law (they drive packing, frictionless)
     std::uint64_t seed = 1;
     /// Imported balls (x, y, z, r) instead of a packed cloud; bonded and released the same way.
     std::vector<std::array<double, 4>> imported;
+    BondedMaterial material() const { return {model, flat_joint, parallel_bond}; }
 };
 
 /// The genesis report (printed, stored in the specimen file and in genesis.json).
@@ -69,14 +73,27 @@ struct GenesisReport {
     double wall_time_s = 0;
 };
 
-/// A bonded specimen: the balls at rest, the joints with their full state, the material, the report.
+/// A bonded specimen: the balls at rest, the bonds (flat joints or parallel bonds) with their full state,
+/// the material, the report.
 struct Specimen {
     std::vector<BallSpec> balls;   ///< ids, positions, radii, ball densities
-    JointTable joints;             ///< ball indices refer to balls' order
-    FlatJointParams material;
+    BondedModel model = BondedModel::FlatJoint;
+    JointTable joints;             ///< model FlatJoint: ball indices refer to balls' order
+    FlatJointParams material;      ///< model FlatJoint: the material
+    ParallelBondTable bonds;       ///< model ParallelBond: the bonds, ball indices as joints'
+    ParallelBondSetup parallel_bond;  ///< model ParallelBond: the material, its linear part in the law
     VesselSpec vessel;
     GenesisReport report;
 };
+
+class Simulation;
+/// Puts the specimen's bonds into sim, whose balls are the specimen's in order and whose linear contact is
+/// specimen_linear(s): the seam through which a lab test takes any installed model.
+void adopt_specimen_bonds(Simulation& sim, const Specimen& s);
+/// The linear contact of the specimen's unbonded pairs (the material's E*, κ*, μ).
+LinearParams specimen_linear(const Specimen& s);
+/// The bonds in the specimen (joints or parallel bonds).
+std::size_t specimen_bond_count(const Specimen& s);
 
 /// Progress: stage name and a line of detail.
 using GenesisProgress = std::function<void(const std::string& stage, const std::string& detail)>;

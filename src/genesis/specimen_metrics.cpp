@@ -63,11 +63,12 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
     r.median_diameter_m = n ? diameters[n / 2] : 0.0;
     r.l_over_d = r.median_diameter_m > 0 ? v.smallest_dimension_m() / r.median_diameter_m : 0.0;
 
-    // Contacts: active joints plus touching linear pairs.
+    // Contacts: active joints (or intact parallel bonds) plus touching linear pairs (a parallel bond's pair
+    // stays in the linear table: counted once).
     std::vector<std::uint32_t> contacts_of(n, 0);
     std::vector<Vec3> normals;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    const JointTable& jt = sim.joints();
+    const BondedPairs jt = sim.bonded_pairs();
     std::size_t active_joints = 0, bonded_elements = 0;
     for (std::size_t k = 0; k < jt.size(); ++k) {
         if (!jt.active[k]) continue;
@@ -75,9 +76,15 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
         bonded_elements += jt.bonded_elements[k];
         pairs.emplace_back(jt.ball1[k], jt.ball2[k]);
     }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> bonded_set;
+    if (sim.bonded_model() == BondedModel::ParallelBond) {
+        bonded_set = pairs;
+        std::sort(bonded_set.begin(), bonded_set.end());
+    }
     const BallContacts& c = sim.ball_contacts();
     for (std::size_t k = 0; k < c.size(); ++k)
-        if (c.touching[k]) pairs.emplace_back(c.ball1[k], c.ball2[k]);
+        if (c.touching[k] && !std::binary_search(bonded_set.begin(), bonded_set.end(), std::pair{c.ball1[k], c.ball2[k]}))
+            pairs.emplace_back(c.ball1[k], c.ball2[k]);
     for (const auto& [i, j] : pairs) {
         ++contacts_of[i];
         ++contacts_of[j];

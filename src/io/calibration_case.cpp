@@ -15,6 +15,7 @@
 #include "io/calibration_files.hpp"
 #include "core/error.hpp"
 #include "io/lab_case.hpp"
+#include "io/material_tables.hpp"
 #include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
@@ -63,18 +64,35 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
 
     // The base cases: the built-in paper cases unless a file is named (relative to the calibration file).
     std::map<std::string, std::string> base_file;
-    const toml::table* base_material = nullptr;
+    const toml::table* base_material = nullptr;  // [base.flat_joint] or [base.parallel_bond]
+    std::string base_table, material_file;
     if (const toml::table* b = top.table("base")) {
         TableReader r(*b, path, "base");
         for (const char* t : {"ucs", "brazilian"}) {
             const std::string f = r.string_or(t, "");
             if (!f.empty()) base_file[t] = f;
         }
-        base_material = r.table("flat_joint");
+        if (const std::string f = r.string_or("material", ""); !f.empty()) {
+            fs::path p(f);
+            if (p.is_relative()) p = fs::path(path).parent_path() / p;
+            material_file = p.string();
+            load_material_file(material_file);  // its errors name it, before any base is read
+        }
+        const toml::table* fj = r.table("flat_joint");
+        const toml::table* pb = r.table("parallel_bond");
+        if (fj && pb) r.fail("parallel_bond", r.node("parallel_bond"), "cannot be combined with [base.flat_joint]: one model's material");
+        base_material = fj ? fj : pb;
+        base_table = fj ? "flat_joint" : "parallel_bond";
         r.finish();
-        if (base_material) {
-            TableReader m(*base_material, path, "base.flat_joint");
+        if (fj) {
+            TableReader m(*fj, path, "base.flat_joint");
             for (const FlatJointParameter& q : flat_joint_parameters())
+                if (q.material && m.has(q.key)) m.number(q.key, Range{q.lo, q.hi, q.lo_open, q.hi_open});
+            m.finish();
+        }
+        if (pb) {
+            TableReader m(*pb, path, "base.parallel_bond");
+            for (const ParallelBondParameter& q : parallel_bond_parameters())
                 if (q.material && m.has(q.key)) m.number(q.key, Range{q.lo, q.hi, q.lo_open, q.hi_open});
             m.finish();
         }
@@ -99,14 +117,21 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
             base = paper_base(t);
             c.base_name[t] = "built-in examples/gypsum/" + t + ".toml";
         }
-        // Apply [specimen] sizes and [base.flat_joint] now, so that every later check sees the real base.
+        if (!material_file.empty()) {
+            base = case_with_material(base, c.base_name[t], read_file(material_file), material_file);
+        }
+        // Apply [specimen] sizes and [base.flat_joint] or [base.parallel_bond] now, so that every later check
+        // sees the real base.
         toml::table b = parse_toml(base, c.base_name[t]);
-        if (!b.get_as<toml::table>("genesis") || !b.get_as<toml::table>("flat_joint"))
-            throw InputError(path, 0, "base." + t, c.base_name[t] + " must build its specimen ([genesis] and [flat_joint])");
+        if (!b.get_as<toml::table>("genesis") || !(b.get_as<toml::table>("flat_joint") || b.get_as<toml::table>("parallel_bond")))
+            throw InputError(path, 0, "base." + t, c.base_name[t] + " must build its specimen ([genesis] and [flat_joint] or [parallel_bond])");
+        if (base_material && !b.get_as<toml::table>(base_table))
+            throw InputError(path, 0, "base." + base_table, "sets a " + base_table + " material, and " + c.base_name[t] +
+                                                               " is bonded by the other model");
         for (const char* dim : {"diameter_m", "height_m"})
             if (const auto it = sizes.find(t + "_" + dim); it != sizes.end()) set_number(b, std::string("genesis.") + dim, it->second, false);
         if (base_material)
-            for (auto&& [k, v] : *base_material) set_number(b, "flat_joint." + std::string(k.str()), *v.value<double>(), false);
+            for (auto&& [k, v] : *base_material) set_number(b, base_table + "." + std::string(k.str()), *v.value<double>(), false);
         std::ostringstream os;
         os << b;
         c.base_text[t] = os.str();
@@ -142,7 +167,7 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
             if (!(v > 0)) r.fail("levels", r.node("levels"), "must be > 0 (the fit works on logarithms)");
         const auto [lo, hi] = std::minmax_element(f.levels.begin(), f.levels.end());
         f.fit_min = r.number_or("fit_min", *lo / 2, Range::positive());
-        f.fit_max = r.number_or("fit_max", f.key == "flat_joint.bond_friction_angle_deg" ? std::min(*hi * 2, 80.0) : *hi * 2,
+        f.fit_max = r.number_or("fit_max", f.key.ends_with(".bond_friction_angle_deg") ? std::min(*hi * 2, 80.0) : *hi * 2,
                                 Range::positive());
         if (f.fit_max <= f.fit_min) r.fail("fit_max", r.node("fit_max"), "must be > fit_min");
         r.finish();

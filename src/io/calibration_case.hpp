@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "contact/flat_joint_parameters.hpp"
+#include "contact/parallel_bond_parameters.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab {
@@ -53,11 +54,18 @@ CalibrationSpec parse_calibration(const std::string& text, const std::string& pa
 
 namespace calibration_detail {
 
-/// A factor key that is a material row of the flat joint's parameter table ("flat_joint.<key>").
+/// A factor key that is a material row of a bonded model's parameter table ("flat_joint.<key>",
+/// "parallel_bond.<key>").
 inline bool is_material_key(const std::string& key) {
-    if (key.rfind("flat_joint.", 0) != 0) return false;
-    const FlatJointParameter* q = flat_joint_parameter(key.substr(11));
-    return q && q->material;
+    if (key.rfind("flat_joint.", 0) == 0) {
+        const FlatJointParameter* q = flat_joint_parameter(key.substr(11));
+        return q && q->material;
+    }
+    if (key.rfind("parallel_bond.", 0) == 0) {
+        const ParallelBondParameter* q = parallel_bond_parameter(key.substr(14));
+        return q && q->material;
+    }
+    return false;
 }
 
 /// The test whose summary carries a response.

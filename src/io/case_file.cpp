@@ -11,6 +11,7 @@
 
 #include "contact/flat_joint_parameters.hpp"
 #include "contact/parallel_bond_parameters.hpp"
+#include "io/material_tables.hpp"
 #include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
@@ -33,14 +34,14 @@ void read_simulation(TableReader r, CaseConfig& c) {
     r.finish();
 }
 
+}  // namespace
+
 void read_linear(TableReader r, LinearParams& p) {
     p.effective_modulus_pa = r.number("effective_modulus_pa", Range::positive());
     p.stiffness_ratio = r.number_or("stiffness_ratio", 1.0, Range::positive());
     p.friction = r.number_or("friction", 0.0, Range::non_negative());
     r.finish();
 }
-
-}  // namespace
 
 /// One [flat_joint] key read into p as its row of the parameter table allows.
 void read_flat_joint_parameter(TableReader& r, const FlatJointParameter& q, FlatJointParams& p) {
@@ -82,9 +83,6 @@ FlatJointParams read_flat_joint_table(TableReader r) {
     return p;
 }
 
-namespace {
-
-/// [parallel_bond] read as its parameter table allows.
 ParallelBondSetup read_parallel_bond_table(TableReader r) {
     ParallelBondSetup p;
     using K = ParallelBondParameter::Kind;
@@ -101,6 +99,58 @@ ParallelBondSetup read_parallel_bond_table(TableReader r) {
     r.finish();
     return p;
 }
+
+BondedMaterial read_bonded_material(TableReader& top, const std::string& path) {
+    BondedMaterial m;
+    const toml::table* fj = top.table("flat_joint");
+    const toml::table* pb = top.table("parallel_bond");
+    if (fj && pb) top.fail("parallel_bond", top.node("parallel_bond"), "cannot be combined with [flat_joint]: a specimen is bonded by one model");
+    if (!fj && !pb)
+        top.fail("flat_joint", nullptr, "is required: the [flat_joint] material that bonds the specimen (or [parallel_bond] with [linear])");
+    if (fj) {
+        m.model = BondedModel::FlatJoint;
+        m.flat_joint = read_flat_joint_table(TableReader(*fj, path, "flat_joint"));
+        if (top.has("linear"))
+            top.fail("linear", top.node("linear"), "cannot be given with [flat_joint]: the unbonded contacts take the flat joint's E*, kappa*, mu");
+        return m;
+    }
+    m.model = BondedModel::ParallelBond;
+    m.parallel_bond = read_parallel_bond_table(TableReader(*pb, path, "parallel_bond"));
+    const toml::table* linear = top.table("linear");
+    if (!linear)
+        top.fail("linear", nullptr, "is required with [parallel_bond] (it is the bonds' linear part): a [linear] table with at least "
+                                    "'effective_modulus_pa'");
+    LinearParams l;
+    read_linear(TableReader(*linear, path, "linear"), l);
+    m.parallel_bond.law.effective_modulus_pa = l.effective_modulus_pa;
+    m.parallel_bond.law.stiffness_ratio = l.stiffness_ratio;
+    m.parallel_bond.law.friction = l.friction;
+    return m;
+}
+
+BondedMaterial load_material_file(const std::string& path) {
+    const toml::table root = parse_toml(read_file(path), path);
+    TableReader top(root, path, "");
+    BondedMaterial m = read_bonded_material(top, path);
+    top.string_or("title", "");
+    top.finish();
+    return m;
+}
+
+std::string case_with_material(const std::string& case_text, const std::string& case_name, const std::string& material_text,
+                               const std::string& material_path) {
+    toml::table c = parse_toml(case_text, case_name);
+    const toml::table m = parse_toml(material_text, material_path);
+    for (const char* t : {"flat_joint", "parallel_bond", "linear"}) {
+        c.erase(t);
+        if (const toml::table* from = m.get_as<toml::table>(t)) c.insert(t, *from);
+    }
+    std::ostringstream os;
+    os << "# The material of " << material_path << " in place of the case's own (" << case_name << ").\n" << c << "\n";
+    return os.str();
+}
+
+namespace {
 
 CloudSpec read_packing(TableReader r) {
     CloudSpec p;

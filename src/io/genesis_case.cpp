@@ -8,12 +8,11 @@
 #include <sstream>
 
 #include "io/case_file.hpp"
+#include "io/material_tables.hpp"
 #include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab {
-
-FlatJointParams read_flat_joint_table(TableReader r);  // case_file.cpp
 
 namespace {
 
@@ -119,10 +118,11 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
         import_path = p.string();
     }
     r.finish();
-    const toml::table* fj = top.table("flat_joint");
-    if (!fj) top.fail("flat_joint", nullptr, "is required: the [flat_joint] material that bonds the specimen");
-    s.flat_joint = read_flat_joint_table(TableReader(*fj, path, "flat_joint"));
-    s.flat_joint.seed = s.seed;
+    BondedMaterial material = read_bonded_material(top, path);
+    material.set_seed(s.seed);
+    s.model = material.model;
+    s.flat_joint = material.flat_joint;
+    s.parallel_bond = material.parallel_bond;
     return s;
 }
 

@@ -5,13 +5,13 @@
 #include <filesystem>
 
 #include "io/genesis_case.hpp"
+#include "io/material_tables.hpp"
 #include "io/run_directory.hpp"
 #include "io/toml_reader.hpp"
 
 namespace crushlab {
 
 GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::string& import_path);  // genesis_case.cpp
-void read_joint_run_choices(TableReader& r, FlatJointParams& p);  // case_file.cpp
 
 bool is_lab_case_text(const std::string& text) {
     return text.rfind("[test]", 0) == 0 || text.find("\n[test]") != std::string::npos;
@@ -98,6 +98,25 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
                                      "choices (deletion_rule, element_origin); the joint geometry is the specimen's");
             }
         }
+        if (const toml::table* pb = top.table("parallel_bond")) {
+            if (top.has("flat_joint"))
+                top.fail("parallel_bond", top.node("parallel_bond"), "cannot be combined with [flat_joint]: a specimen is bonded by one model");
+            TableReader m(*pb, path, "parallel_bond");
+            std::string allowed;
+            for (const ParallelBondParameter& q : parallel_bond_parameters()) {
+                if (!q.material) continue;
+                allowed += (allowed.empty() ? "" : ", ") + std::string(q.key);
+                if (m.has(q.key)) c.material.bond_values.emplace_back(&q, m.number(q.key, Range{q.lo, q.hi, q.lo_open, q.hi_open}));
+            }
+            for (auto&& [k, v] : *pb) {
+                const ParallelBondParameter* q = parallel_bond_parameter(std::string(k.str()));
+                if (!q || !q->material)
+                    throw InputError(path, static_cast<int>(v.source().begin.line), "parallel_bond." + std::string(k.str()),
+                                     "cannot be given with test.specimen_file: beside a specimen file, [parallel_bond] may "
+                                     "only override the bond material (" + allowed + "); the bonds' geometry and linear part "
+                                     "are the specimen's");
+            }
+        }
         std::filesystem::path p(specimen);
         if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
         c.specimen_file = p.string();
@@ -120,6 +139,11 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
 
 FlatJointParams MaterialOverride::applied_to(FlatJointParams p) const {
     for (const auto& [q, v] : values) q->set(p, v);
+    return p;
+}
+
+ParallelBondSetup MaterialOverride::applied_to(ParallelBondSetup p) const {
+    for (const auto& [q, v] : bond_values) q->set(p, v);
     return p;
 }
 

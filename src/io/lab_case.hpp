@@ -1,6 +1,6 @@
 #pragma once
 /// \file Lab-test case files: [test] (which test, its speed and stop rule), the specimen as a file or an
-/// inline [genesis] + [flat_joint] block, [simulation] and [output]. Every key is validated before any
+/// inline [genesis] + [flat_joint] (or [parallel_bond] + [linear]) block, [simulation] and [output]. Every key is validated before any
 /// referenced file is opened; errors name file, line and key (InputError).
 #include <optional>
 #include <string>
@@ -8,18 +8,21 @@
 #include "engine/simulation.hpp"
 #include "genesis/genesis.hpp"
 #include "contact/flat_joint_parameters.hpp"
-#include "lab/lab_test.hpp"
+#include "contact/parallel_bond_parameters.hpp"
+#include "lab/lab_procedure.hpp"
 
 namespace crushlab {
 
-/// Material keys a case may give beside test.specimen_file ([flat_joint] with only the parameter table's
-/// material rows and the run's choices): the run's material replaces the one stored in the specimen
-/// (calibration reuses one packing this way).
+/// Material keys a case may give beside test.specimen_file ([flat_joint] or [parallel_bond] with only the
+/// parameter table's material rows, and for flat joints the run's choices): the run's material replaces the
+/// one stored in the specimen (calibration reuses one packing this way).
 struct MaterialOverride {
-    std::vector<std::pair<const FlatJointParameter*, double>> values;  ///< the material rows given, in table order
-    bool any() const { return !values.empty(); }
+    std::vector<std::pair<const FlatJointParameter*, double>> values;          ///< [flat_joint]'s rows given, in table order
+    std::vector<std::pair<const ParallelBondParameter*, double>> bond_values;  ///< [parallel_bond]'s rows given
+    bool any() const { return !values.empty() || !bond_values.empty(); }
     /// base with the given fields replaced.
     FlatJointParams applied_to(FlatJointParams base) const;
+    ParallelBondSetup applied_to(ParallelBondSetup base) const;
 };
 
 struct LabCase {

@@ -92,7 +92,7 @@ SnapshotState read_snapshot_state(const std::string& dir_name, const std::string
         st.joints.ball1.push_back(a);
         st.joints.ball2.push_back(c);
         st.joints.active.push_back(active ? 1 : 0);
-        st.joints.bonded_elements.push_back(active ? bonded : 0);
+        st.joints.bonded_elements.push_back(active ? bonded : std::uint16_t{0});
         const bool whole = active && bonded == static_cast<std::uint16_t>(r[static_cast<std::size_t>(je)]);
         st.whole.push_back(whole ? 1 : 0);
         if (whole) st.intact.push_back({a, c});

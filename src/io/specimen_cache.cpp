@@ -44,6 +44,18 @@ std::string genesis_inputs_text(const GenesisSpec& s) {
                                   {"gap_mean", p.gap_mean_m}, {"gap_std", p.gap_std_m}, {"deletion_gap", p.deletion_gap_m},
                                   {"fj_seed", static_cast<double>(p.seed)}})
         put(t, name, v);
+    if (s.model == BondedModel::ParallelBond) {  // (a flat-joint key stays as it was before this model)
+        const ParallelBondSetup& b = s.parallel_bond;
+        const ParallelBondParams& l = b.law;
+        for (const auto& [name, v] : {std::pair<const char*, double>{"model", 1.0}, {"pb.E*", l.effective_modulus_pa},
+                                      {"pb.kappa*", l.stiffness_ratio}, {"pb.mu", l.friction}, {"pb.Ebar*", l.bond_effective_modulus_pa},
+                                      {"pb.kappabar*", l.bond_stiffness_ratio}, {"pb.sigma_c", l.bond_tensile_strength_pa},
+                                      {"pb.sigma_c_std", l.bond_tensile_strength_std_pa}, {"pb.c", l.bond_cohesion_pa},
+                                      {"pb.c_std", l.bond_cohesion_std_pa}, {"pb.phi", l.bond_friction_angle_deg},
+                                      {"pb.lambda", l.radius_multiplier}, {"pb.beta", l.moment_contribution},
+                                      {"pb.g_i", b.installation_gap_m}, {"pb.seed", static_cast<double>(b.seed)}})
+            put(t, name, v);
+    }
     put(t, "imported", static_cast<double>(s.imported.size()));
     for (const auto& b : s.imported)
         for (double v : b) put(t, "b", v);

@@ -39,6 +39,28 @@ FlatJointParams get_material(Reader& r) {
     return p;
 }
 
+void put_parallel_bond_setup(Writer& w, const ParallelBondSetup& s) {
+    const ParallelBondParams& p = s.law;
+    for (double v : {p.effective_modulus_pa, p.stiffness_ratio, p.friction, p.bond_effective_modulus_pa, p.bond_stiffness_ratio,
+                     p.bond_tensile_strength_pa, p.bond_tensile_strength_std_pa, p.bond_cohesion_pa, p.bond_cohesion_std_pa,
+                     p.bond_friction_angle_deg, p.radius_multiplier, p.moment_contribution, s.installation_gap_m})
+        w.put(v);
+    w.put(s.seed);
+}
+
+ParallelBondSetup get_parallel_bond_setup(Reader& r) {
+    ParallelBondSetup s;
+    ParallelBondParams& p = s.law;
+    for (double* v : {&p.effective_modulus_pa, &p.stiffness_ratio, &p.friction, &p.bond_effective_modulus_pa, &p.bond_stiffness_ratio,
+                      &p.bond_tensile_strength_pa, &p.bond_tensile_strength_std_pa, &p.bond_cohesion_pa, &p.bond_cohesion_std_pa,
+                      &p.bond_friction_angle_deg, &p.radius_multiplier, &p.moment_contribution, &s.installation_gap_m})
+        *v = r.get<double>();
+    s.seed = r.get<std::uint64_t>();
+    if (!(p.effective_modulus_pa > 0.0) || !(p.bond_effective_modulus_pa > 0.0) || !(p.radius_multiplier > 0.0))
+        r.fail("its parallel-bond material has a modulus or radius multiplier that is not > 0");
+    return s;
+}
+
 }  // namespace
 
 nlohmann::json report_json(const Specimen& s) {
@@ -47,7 +69,8 @@ nlohmann::json report_json(const Specimen& s) {
                         : s.vessel.shape == VesselSpec::Shape::Cylinder ? "cylinder" : "sphere";
     nlohmann::json j;
     j["balls"] = r.balls;
-    j["joints"] = r.joints;
+    j["bonded_model"] = bonded_model_table(s.model);
+    j["joints"] = r.joints;  // the parallel bonds of a parallel-bonded specimen
     j["porosity"] = r.porosity;
     j["l_over_d"] = r.l_over_d;
     j["seed"] = r.seed;
@@ -80,7 +103,8 @@ std::string specimen_bytes(const Specimen& s) {
     const JointTable& t = s.joints;
     w.put(static_cast<std::uint64_t>(s.balls.size()));
     w.put(static_cast<std::uint64_t>(t.size()));
-    w.put(static_cast<std::int32_t>(t.elements_per_joint));
+    // (an empty table, as a parallel-bonded specimen's, has the layout's count)
+    w.put(static_cast<std::int32_t>(t.size() ? t.elements_per_joint : s.material.rings * s.material.sectors));
     put_material(w, s.material);
     w.put(static_cast<std::uint32_t>(s.vessel.shape));
     w.put(s.vessel.box_size_m); w.put(s.vessel.diameter_m); w.put(s.vessel.height_m);
@@ -107,6 +131,13 @@ std::string specimen_bytes(const Specimen& s) {
     w.put_all(t.cohesion_pa); w.put_all(t.tan_friction_angle); w.put_all(t.bonded_elements);
     w.put_all(t.element_state); w.put_all(t.element_shear_n);
     w.put_all(t.force); w.put_all(t.moment2);
+    // Version 5: the model, and a parallel-bonded specimen's material and bonds (its joint table is empty).
+    w.put(static_cast<std::uint8_t>(s.model));
+    if (s.model == BondedModel::ParallelBond) {
+        put_parallel_bond_setup(w, s.parallel_bond);
+        w.put(static_cast<std::uint64_t>(s.bonds.size()));
+        w.put_all(s.bonds.ball1); w.put_all(s.bonds.ball2); w.put_all(s.bonds.bond);
+    }
 
     return seal(kMagic, kSpecimenFormatVersion, w.bytes);
 }
@@ -189,6 +220,25 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path, std::
     }
     for (std::size_t k = 0; k < joints; ++k)
         if (t.ball1[k] >= balls || t.ball2[k] >= balls) r.fail("joint " + std::to_string(k) + " names a ball that is not in the file");
+    if (version >= 5) {
+        const auto model = r.get<std::uint8_t>();
+        if (model > 1) r.fail("its bonded model is unknown");
+        s.model = static_cast<BondedModel>(model);
+    }
+    if (s.model == BondedModel::ParallelBond) {
+        if (joints != 0) r.fail("a parallel-bonded specimen holds flat joints");
+        s.parallel_bond = get_parallel_bond_setup(r);
+        const auto n = r.get<std::uint64_t>();
+        r.expect_count(n, 8 + sizeof(ParallelBond), "parallel bonds");
+        ParallelBondTable& b = s.bonds;
+        r.get_all(b.ball1, n); r.get_all(b.ball2, n); r.get_all(b.bond, n);
+        b.force.assign(n, {});
+        b.moment2.assign(n, {});
+        for (std::size_t k = 0; k < n; ++k) {
+            if (b.ball1[k] >= balls || b.ball2[k] >= balls) r.fail("parallel bond " + std::to_string(k) + " names a ball that is not in the file");
+            if (static_cast<std::uint8_t>(b.bond[k].status) > 2) r.fail("parallel bond " + std::to_string(k) + " has an unknown status");
+        }
+    }
     if (!r.done()) r.fail("it has data after its last section");
     return s;
 }

@@ -12,8 +12,9 @@ namespace crushlab {
 /// The current format version; files of a newer or unknown version are refused.
 /// Version 2 stores the joints' in-plane state (θ_b, δ_s, element shear) on each joint's frame (t1, t2);
 /// version 1 stored it as global vectors and is still read (converted on reading).
-inline constexpr std::uint32_t kSpecimenFormatVersion = 4;  // 3: no element moments, no moment on ball1;
-                                                            // 4: no element normal forces
+inline constexpr std::uint32_t kSpecimenFormatVersion = 5;  // 3: no element moments, no moment on ball1;
+                                                            // 4: no element normal forces;
+                                                            // 5: the bonded model, and parallel bonds
 
 /// 64-bit FNV-1a hash of bytes (the file checksum and the specimen cache key).
 std::uint64_t fnv1a(const char* data, std::size_t n);  // defined in core/binary_archive.cpp

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "io/run_directory.hpp"
-#include "contact/flat_joint.hpp"
+#include "contact/bonded_model.hpp"
 #include "model/ball_store.hpp"
 #include "model/wall.hpp"
 
@@ -115,20 +115,18 @@ void write_balls_vtu(const std::string& path, const BallStore& balls, const std:
     g.write(path, "radius_m");
 }
 
-void write_joints_vtu(const std::string& path, const BallStore& balls, const JointTable& joints) {
+void write_joints_vtu(const std::string& path, const BallStore& balls, const BondedPairs& joints) {
     std::vector<std::int64_t> connectivity;
     std::vector<std::int32_t> bonded, state;
     std::vector<double> normal_force;
-    const int e = joints.elements_per_joint;
+    const int e = joints.elements;
     for (std::size_t k = 0; k < joints.size(); ++k) {
         if (!joints.active[k]) continue;
         connectivity.push_back(joints.ball1[k]);
         connectivity.push_back(joints.ball2[k]);
         bonded.push_back(joints.bonded_elements[k]);
         state.push_back(joints.bonded_elements[k] == e ? 0 : joints.bonded_elements[k] > 0 ? 1 : 2);
-        double f = 0;
-        for (int m = 0; m < e; ++m) f += element_normal_force(joints, k, m);
-        normal_force.push_back(f);
+        normal_force.push_back(joints.normal_force_n.empty() ? 0.0 : joints.normal_force_n[k]);
     }
     Grid g(balls.position);
     g.point_array("Int64", "id", 1, std::vector<std::int64_t>(balls.id.begin(), balls.id.end()));

@@ -9,7 +9,7 @@
 namespace crushlab {
 
 class BallStore;
-struct JointTable;
+struct BondedPairs;
 
 /// Writes the balls as an unstructured grid of vertices with point data id, radius_m, velocity_m_per_s,
 /// spin_rad_per_s, displacement_m and force_n (rename-atomic); with fragment, also fragment_id per ball,
@@ -17,10 +17,10 @@ struct JointTable;
 void write_balls_vtu(const std::string& path, const BallStore& balls,
                      const std::vector<std::int32_t>* fragment = nullptr, const std::vector<std::int32_t>* cone_core = nullptr);
 
-/// Writes the active joints as line cells between ball centres, with cell data bonded_elements, state (0
-/// every element bonded, 1 partly broken, 2 none bonded) and normal_force_n (tension-positive sum of the
-/// elements), and point data id and radius_m.
-void write_joints_vtu(const std::string& path, const BallStore& balls, const JointTable& joints);
+/// Writes the active bonded pairs (flat joints, parallel bonds; Simulation::bonded_pairs(true)) as line
+/// cells between ball centres, with cell data bonded_elements, state (0 every element bonded, 1 partly
+/// broken, 2 none bonded) and normal_force_n (tension-positive), and point data id and radius_m.
+void write_joints_vtu(const std::string& path, const BallStore& balls, const BondedPairs& joints);
 
 struct Wall;
 /// Writes the plane, rectangle and disk walls as quads (a plane as a square size_m across, a disk as its

@@ -47,7 +47,7 @@ public:
         own_ = std::make_unique<Simulation>(settings);
         sim_ = own_.get();
         for (const BallSpec& b : s.balls) sim_->balls().add(b);
-        sim_->adopt_flat_joints(s.joints, s.material);
+        adopt_specimen_bonds(*sim_, s);
     }
 
     Simulation& sim() { return *sim_; }
@@ -248,7 +248,7 @@ void bind_simulation(py::module_& m) {
                         SimulationSettings settings;
                         settings.damping = damping, settings.time_step_factor = time_step_factor;
                         settings.fixed_time_step_s = time_step_s;
-                        settings.linear = {s.material.effective_modulus_pa, s.material.stiffness_ratio, s.material.friction};
+                        settings.linear = specimen_linear(s);
                         return std::make_unique<PySimulation>(s, settings, path);
                     }, py::arg("path"), py::arg("damping") = 0.0, py::arg("time_step_factor") = 0.8, py::arg("time_step_s") = 0.0,
                     "From a .clb specimen file: its balls and joints, no walls; unbonded contacts take the material's "

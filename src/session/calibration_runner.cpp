@@ -68,13 +68,21 @@ public:
         if (reuse_) {
             // The seed's packed, bonded specimen, with this run's material.
             b.erase("genesis");
-            toml::table* fj = b.get_as<toml::table>("flat_joint");
             toml::table material;
-            // The material rows of the parameter table, and the base's run choices go along.
-            for (const FlatJointParameter& q : flat_joint_parameters())
-                if (q.material || q.kind == FlatJointParameter::Kind::Choice)
-                    if (const toml::node* n = fj->get(q.key)) material.insert(q.key, *n);
-            b.insert_or_assign("flat_joint", material);
+            // The material rows of the parameter table, and the base's run choices go along; a parallel bond's
+            // linear part is the specimen's.
+            if (toml::table* fj = b.get_as<toml::table>("flat_joint")) {
+                for (const FlatJointParameter& q : flat_joint_parameters())
+                    if (q.material || q.kind == FlatJointParameter::Kind::Choice)
+                        if (const toml::node* n = fj->get(q.key)) material.insert(q.key, *n);
+                b.insert_or_assign("flat_joint", material);
+            } else if (toml::table* pb = b.get_as<toml::table>("parallel_bond")) {
+                for (const ParallelBondParameter& q : parallel_bond_parameters())
+                    if (q.material)
+                        if (const toml::node* n = pb->get(q.key)) material.insert(q.key, *n);
+                b.insert_or_assign("parallel_bond", material);
+                b.erase("linear");
+            }
             b.get_as<toml::table>("test")->insert_or_assign("specimen_file", fs::absolute(specimen_path(test, t.seed)).string());
         }
         std::ostringstream os;
@@ -249,8 +257,8 @@ private:
         bool from_cache = false;
         const Specimen s = obtain_specimen(*lc.genesis, cache_, {}, from_cache);
         write_specimen(p.string(), s);
-        if (progress_) std::fprintf(stderr, "  %s: %zu balls, %zu joints (%s)\n", p.string().c_str(), s.balls.size(),
-                                    s.joints.size(), from_cache ? "from the cache" : "built now");
+        if (progress_) std::fprintf(stderr, "  %s: %zu balls, %zu %s (%s)\n", p.string().c_str(), s.balls.size(), specimen_bond_count(s),
+                                    s.model == BondedModel::FlatJoint ? "joints" : "parallel bonds", from_cache ? "from the cache" : "built now");
     }
 
     pid_t launch(const PointTask& t, const std::string& test) {

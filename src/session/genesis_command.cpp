@@ -34,13 +34,14 @@ void print_report(const Specimen& s) {
     std::fprintf(stderr,
                  "specimen: %zu balls, porosity %.4f (interior %.4f), L/d %.2f (median d %.4g m)\n"
                  "  coordination %.2f, bond coordination %.2f, bonded elements per ball %.2f\n"
-                 "  joints %zu (bonded %zu, gapped %zu, slit %zu); ball density %.1f kg/m3\n"
+                 "  %s %zu (bonded %zu, gapped %zu, slit %zu); ball density %.1f kg/m3\n"
                  "  packing pressure %.5g Pa (radius factor %.6f), residual pressure %.3g Pa\n"
                  "  interior porosity by shell [%s], by layer [%s]; fabric anisotropy %.4f\n"
                  "  balls with < 3 contacts %zu, outside the vessel %zu; kinetic energy %.3g J, unbalanced ratio %.2e\n"
                  "  seed %llu, %llu steps, %s\n",
                  r.balls, r.porosity, r.interior_porosity, r.l_over_d, r.median_diameter_m, r.coordination,
-                 r.bond_coordination, r.bonded_elements_per_ball, r.joints, r.joints_bonded, r.joints_gapped,
+                 r.bond_coordination, r.bonded_elements_per_ball, s.model == BondedModel::FlatJoint ? "joints" : "parallel bonds",
+                 r.joints, r.joints_bonded, r.joints_gapped,
                  r.joints_slit, r.ball_density_kg_per_m3, r.packing_pressure_pa, r.radius_scale,
                  r.residual_pressure_pa, shells.c_str(), layers.c_str(), r.fabric_anisotropy, r.floaters, r.escaped,
                  r.kinetic_energy_j, r.unbalanced_ratio, static_cast<unsigned long long>(r.seed),

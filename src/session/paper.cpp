@@ -18,6 +18,7 @@
 #include "core/error.hpp"
 #include "io/genesis_case.hpp"
 #include "io/lab_case.hpp"
+#include "io/material_tables.hpp"
 #include "io/run_directory.hpp"
 
 namespace crushlab {
@@ -105,8 +106,12 @@ std::string paper_report(const std::vector<PaperSeedRun>& runs, const nlohmann::
     };
 
     std::string r = "# crushlab: the paper's tests on its calibrated gypsum\n\n";
-    r += "Reference: " + t["source"].get<std::string>() + ". Material: the paper's Table 3 (E* 8 GPa, κ* 3, μ 0.577, "
-         "σ_c 4 MPa, c 23 MPa, φ 30°), no tuning. crushlab " CRUSHLAB_VERSION ".";
+    const nlohmann::json& first = runs.front().summaries;
+    const bool paper_material = !(first.contains("ucs") && first["ucs"].value("bonded_model", "flat_joint") == "parallel_bond");
+    r += "Reference: " + t["source"].get<std::string>() + ". Material: " +
+         (paper_material ? std::string("the paper's Table 3 (E* 8 GPa, κ* 3, μ 0.577, σ_c 4 MPa, c 23 MPa, φ 30°), no tuning")
+                         : std::string("parallel bonds (`--material`; the [parallel_bond] and [linear] tables of cases/*.toml), not the paper's flat joint")) +
+         ". crushlab " CRUSHLAB_VERSION ".";
     if (many) {
         r += " Genesis seeds:";
         for (const PaperSeedRun& run : runs) r += " " + run.label.substr(run.label.find(' ') + 1) + (&run == &runs.back() ? "" : ",");
@@ -303,12 +308,14 @@ namespace {
 
 /// A paper test's case for one seed; the ball–plane test's Hertz curve takes the material's E and ν as the
 /// seed's UCS run measured them (summaries: those of the seed's runs so far).
-std::string seed_case_text(const std::string& test, bool quick, std::uint64_t seed, const nlohmann::json& summaries) {
-    std::string text = paper_case_text(test, quick, seed);
+std::string seed_case_text(const std::string& test, const PaperOptions& o, std::uint64_t seed, const nlohmann::json& summaries) {
+    std::string text = paper_case_text(test, o.quick, seed);
     if (test == "ball_plane" && summaries.contains("ucs") && num(summaries["ucs"], "young_modulus_pa") > 0.0) {
         text = replace_line(text, "hertz_young_modulus_pa", fmt("%.6g", num(summaries["ucs"], "young_modulus_pa")));
         text = replace_line(text, "hertz_poisson_ratio", fmt("%.4f", num(summaries["ucs"], "poisson_ratio")));
     }
+    if (!o.material_file.empty())
+        text = case_with_material(text, "examples/gypsum/" + test + ".toml", read_file(o.material_file), o.material_file);
     return text;
 }
 
@@ -329,7 +336,7 @@ nlohmann::json run_paper_seed_on_slurm(const std::filesystem::path& dir, std::ui
     const auto run = [&](const std::vector<std::string>& tests) {
         std::vector<SlurmItem> items;
         for (const std::string& test : tests) {
-            const std::string text = seed_case_text(test, o.quick, seed, summaries);
+            const std::string text = seed_case_text(test, o, seed, summaries);
             const std::string case_path = (dir / "cases" / (test + ".toml")).string();
             write_file_atomic(case_path, text);
             const LabCase c = parse_lab_case(text, case_path);
@@ -374,7 +381,7 @@ PaperSeedRun run_paper_seed(const std::filesystem::path& dir, std::uint64_t seed
         return {"seed " + std::to_string(seed), "seed-" + std::to_string(seed) + "/", summaries};
     }
     for (const char* test : kTests) {
-        const std::string text = seed_case_text(test, o.quick, seed, summaries);
+        const std::string text = seed_case_text(test, o, seed, summaries);
         const std::string case_path = (dir / "cases" / (std::string(test) + ".toml")).string();
         write_file_atomic(case_path, text);
         LabCase c = parse_lab_case(text, case_path);
@@ -404,6 +411,7 @@ PaperSeedRun run_paper_seed(const std::filesystem::path& dir, std::uint64_t seed
 void paper_command(const PaperOptions& o) {
     namespace fs = std::filesystem;
     const fs::path dir(o.out_dir);
+    if (!o.material_file.empty()) load_material_file(o.material_file);  // its errors name it, before any work
     if (o.existing == ExistingRun::Refuse && fs::exists(dir) && !fs::is_empty(dir))
         throw InputError(o.out_dir, 0, "--out",
                          "exists and is not empty: give --force to replace it, --resume to continue it, or another directory");

@@ -24,6 +24,9 @@ struct PaperOptions {
     bool progress = true;
     /// local: the three runs in this process; slurm: as job array tasks (docs/calibration.md, "Running on a cluster")
     ExecutorOptions executor;
+    /// A material file ([flat_joint], or [parallel_bond] with [linear]) in place of the paper's Table 3 in
+    /// all three cases (e.g. examples/gypsum/parallel_bond.toml); empty: the paper's.
+    std::string material_file;
 };
 
 /// Writes out_dir/cases/*.toml (what ran), out_dir/{ucs,brazilian,ball_plane}/ and out_dir/report.md; with

@@ -43,29 +43,53 @@ Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progr
     }, from_cache);
     if (progress)
         std::fprintf(stderr, "specimen %s: %zu balls, %zu joints, L/d %.2f (%s)\n", path.c_str(), s.balls.size(),
-                     s.joints.size(), s.report.l_over_d, from_cache ? "from the cache" : "built now");
+                     specimen_bond_count(s), s.report.l_over_d, from_cache ? "from the cache" : "built now");
     source = path;
     return s;
 }
 
 namespace {
 
-/// The specimen with the case's [flat_joint] material (the packing and the joints stay, and say so) and
-/// the run's own joint choices (a specimen file does not store them).
+/// The rows of a parameter table whose values differ between from and to, as changes and as a sentence.
+template <class Rows, class Params>
+std::string material_changes(const Rows& rows, const Params& from, const Params& to, std::vector<MaterialChange>& changes) {
+    std::string said;
+    for (const auto& q : rows) {
+        if (!q.material || q.get(from) == q.get(to)) continue;
+        changes.push_back({q.key, q.get(from), q.get(to)});
+        char b[160];
+        std::snprintf(b, sizeof b, "%s%s %.6g -> %.6g", said.empty() ? "" : ", ", q.key, q.get(from), q.get(to));
+        said += b;
+    }
+    return said;
+}
+
+/// The specimen with the case's [flat_joint] or [parallel_bond] material (the packing and the bonds stay,
+/// and say so) and the run's own joint choices (a specimen file does not store them).
 Specimen prepared_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source,
                            std::vector<MaterialChange>& changes) {
     Specimen specimen = lab_specimen(c, cache_dir, progress, source);
+    const bool flat = specimen.model == BondedModel::FlatJoint;
+    if (!c.material.values.empty() && !flat)
+        throw InputError(c.path, 0, "flat_joint", "overrides a flat-joint material, and " + source + " is bonded by parallel bonds: "
+                         "give its material as [parallel_bond]");
+    if (!c.material.bond_values.empty() && flat)
+        throw InputError(c.path, 0, "parallel_bond", "overrides a parallel-bond material, and " + source + " is bonded by flat joints: "
+                         "give its material as [flat_joint]");
+    if (!flat && c.material.any()) {
+        const ParallelBondSetup to = c.material.applied_to(specimen.parallel_bond);
+        reassign_parallel_bond_material(specimen.bonds, specimen.parallel_bond.law, to.law);
+        const std::string said = material_changes(parallel_bond_parameters(), specimen.parallel_bond, to, changes);
+        if (progress)
+            std::fprintf(stderr, "the case's [parallel_bond] overrides the specimen's stored bond material%s%s\n",
+                         said.empty() ? " (same values)" : ": ", said.c_str());
+        specimen.parallel_bond = to;
+    }
+    if (!flat) return specimen;
     if (c.material.any()) {
         const FlatJointParams to = c.material.applied_to(specimen.material);
         reassign_joint_material(specimen.joints, specimen.material, to);
-        std::string said;
-        for (const FlatJointParameter& q : flat_joint_parameters()) {
-            if (!q.material || q.get(specimen.material) == q.get(to)) continue;
-            changes.push_back({q.key, q.get(specimen.material), q.get(to)});
-            char b[160];
-            std::snprintf(b, sizeof b, "%s%s %.6g -> %.6g", said.empty() ? "" : ", ", q.key, q.get(specimen.material), q.get(to));
-            said += b;
-        }
+        const std::string said = material_changes(flat_joint_parameters(), specimen.material, to, changes);
         if (progress)
             std::fprintf(stderr, "the case's [flat_joint] overrides the specimen's stored material%s%s (the linear contacts "
                                  "follow the new E*, kappa*, mu)\n", said.empty() ? " (same values)" : ": ", said.c_str());
@@ -81,7 +105,7 @@ Specimen prepared_specimen(const LabCase& c, const std::string& cache_dir, bool 
 
 SimulationSettings lab_settings(const LabCase& c, const Specimen& specimen) {
     SimulationSettings settings = c.settings;
-    settings.linear = {specimen.material.effective_modulus_pa, specimen.material.stiffness_ratio, specimen.material.friction};
+    settings.linear = specimen_linear(specimen);
     return settings;
 }
 
@@ -92,7 +116,7 @@ LabRig::LabRig(const LabCase& c, const std::string& cache_dir, bool progress)
       sim(lab_settings(c, specimen)),
       test(c.test, specimen.vessel) {
     for (const BallSpec& b : specimen.balls) sim.balls().add(b);
-    sim.adopt_flat_joints(specimen.joints, specimen.material);
+    adopt_specimen_bonds(sim, specimen);
     test.setup(sim);
 }
 
@@ -162,12 +186,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                                const std::vector<std::int32_t>* cone) {
         write_balls_csv((dir / "snapshots" / ("balls_" + label + ".csv")).string(), sim.balls(), fragment, cone);
         if (label != "failure" && label != "final") return;
-        // Every installed joint, deleted ones with active 0 (the bonded cone counts a ball's initial joints).
+        // Every installed joint or bond, deleted or broken ones with active 0 (the bonded cone counts a
+        // ball's initial joints).
         std::string csv = "ball1_id,ball2_id,bonded_elements,elements,active\n";
-        const JointTable& t = sim.joints();
+        const BondedPairs t = sim.bonded_pairs();
         for (std::size_t k = 0; k < t.size(); ++k)
             csv += std::to_string(sim.balls().id[t.ball1[k]]) + "," + std::to_string(sim.balls().id[t.ball2[k]]) + "," +
-                   std::to_string(t.active[k] ? t.bonded_elements[k] : 0) + "," + std::to_string(t.elements_per_joint) + "," +
+                   std::to_string(t.bonded_elements[k]) + "," + std::to_string(t.elements) + "," +
                    (t.active[k] ? "1" : "0") + "\n";
         write_file_atomic((dir / "snapshots" / ("joints_" + label + ".csv")).string(), csv);
     };
@@ -176,7 +201,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         const std::string name = "balls_" + label + ".vtu";
         write_balls_vtu((dir / "vtk" / name).string(), sim.balls(), fragment, cone);
         pvd.add(sim.time_s(), name);
-        write_joints_vtu((dir / "vtk" / ("joints_" + label + ".vtu")).string(), sim.balls(), sim.joints());
+        write_joints_vtu((dir / "vtk" / ("joints_" + label + ".vtu")).string(), sim.balls(), sim.bonded_pairs(true));
         write_walls_vtu((dir / "vtk" / ("walls_" + label + ".vtu")).string(), sim.walls(), 1.5 * specimen.vessel.smallest_dimension_m());
         cracks.flush();
         std::vector<CrackPoint> points;
@@ -228,13 +253,14 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
 
     const char* name = lab_test_name(c.test.kind);
     if (o.progress)
-        std::fprintf(stderr, "crushlab %s test %s: %zu balls, %zu joints, closing speed %.4g m/s, %d threads\n", name,
-                     c.path.c_str(), sim.balls().size(), sim.joints().size(), test.closing_speed_m_per_s(), thread_count());
+        std::fprintf(stderr, "crushlab %s test %s: %zu balls, %zu %s, closing speed %.4g m/s, %d threads\n", name,
+                     c.path.c_str(), sim.balls().size(), specimen_bond_count(specimen),
+                     specimen.model == BondedModel::FlatJoint ? "joints" : "parallel bonds", test.closing_speed_m_per_s(), thread_count());
     // This process's share of the profile: the engine's totals since it started and the runner's own times.
     const RunProfile engine_start = engine_totals(sim);
     const std::uint64_t active_start = [&] {
         std::uint64_t n = 0;
-        for (std::uint8_t a : sim.joints().active) n += a;
+        for (std::uint8_t a : sim.bonded_pairs().active) n += a;
         return n;
     }();
     RunProfile runner;  // the runner's times, ball-steps and joint-steps of this process
@@ -337,7 +363,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     j["title"] = c.title;
     j["stop_reason"] = test.stop_reason();
     j["balls"] = sim.balls().size();
-    j["joints"] = sim.joints().size();
+    j["bonded_model"] = bonded_model_table(specimen.model);
+    j["joints"] = specimen_bond_count(specimen);  // the parallel bonds of a parallel-bonded specimen
     j["steps"] = sim.step_count();
     j["time_s"] = sim.time_s();
     j["time_step_s"] = sim.time_step_s();

@@ -9,7 +9,7 @@
 
 #include "engine/simulation.hpp"
 #include "io/lab_case.hpp"
-#include "lab/lab_test.hpp"
+#include "lab/lab_procedure.hpp"
 #include "io/run_directory.hpp"
 #include "session/run_session.hpp"
 

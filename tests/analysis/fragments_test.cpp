@@ -23,18 +23,23 @@ BallStore seven_balls() {
     return b;
 }
 
-/// Joints 0–1, 1–2 (cluster A), 3–4 (cluster B), the bridge 2–3 and 0–6, all bonded at first.
-JointTable joints() {
-    JointTable t;
-    t.elements_per_joint = 3;
-    for (auto [i, j] : {std::pair{0u, 1u}, {1u, 2u}, {3u, 4u}, {2u, 3u}, {0u, 6u}})
-        t.add(i, j, JointType::Bonded, 0.5, 1e9, 0.0, {1, 0, 0}, 1e6, 1e6, 0.5);
+/// Joints 0–1, 1–2 (cluster A), 3–4 (cluster B), the bridge 2–3 and 0–6, all bonded at first (3 elements
+/// each, as the paper's layout).
+BondedPairs joints() {
+    BondedPairs t;
+    t.elements = 3;
+    for (auto [i, j] : {std::pair{0u, 1u}, {1u, 2u}, {3u, 4u}, {2u, 3u}, {0u, 6u}}) {
+        t.ball1.push_back(i);
+        t.ball2.push_back(j);
+        t.active.push_back(1);
+        t.bonded_elements.push_back(3);
+    }
     return t;
 }
 
 TEST(Fragments, TwoClustersABrokenBridgeAndIsolatedBalls) {
     const BallStore b = seven_balls();
-    JointTable t = joints();
+    BondedPairs t = joints();
     t.bonded_elements[3] = 0;  // the bridge has no bonded element left
     t.active[4] = 0;           // 0–6 was deleted (its bonded elements no longer count)
     const FragmentAnalysis f = find_fragments(b, t);
@@ -63,7 +68,7 @@ TEST(Fragments, TwoClustersABrokenBridgeAndIsolatedBalls) {
 
 TEST(Fragments, OneBondedElementKeepsTheBridge) {
     const BallStore b = seven_balls();
-    JointTable t = joints();
+    BondedPairs t = joints();
     t.bonded_elements[3] = 1;  // two of three elements broken: still linked
     const FragmentAnalysis f = find_fragments(b, t);
     ASSERT_EQ(f.fragments.size(), 2u);  // {0, 1, 2, 3, 4, 6} and {5}

@@ -29,7 +29,14 @@ TEST(ParallelBondParameters, TheDocsTableIsTheCodes) {
         EXPECT_EQ(docs[k].unit, table[k].unit);
         EXPECT_EQ(docs[k].default_text, parameter_default_text(table[k]));
         EXPECT_EQ(docs[k].allowed, parameter_allowed_text(table[k]));
+        EXPECT_EQ(docs[k].material, table[k].material);
     }
+    // The material rows: the bond's deformability and strength (the linear part's are [linear]'s).
+    std::vector<std::string> material;
+    for (const auto& q : table)
+        if (q.material) material.push_back(q.key);
+    EXPECT_EQ(material, (std::vector<std::string>{"bond_effective_modulus_pa", "bond_stiffness_ratio", "bond_tensile_strength_pa",
+                                                 "bond_cohesion_pa", "bond_friction_angle_deg"}));
 }
 
 /// A plain case of two balls with [linear] and a [parallel_bond] table holding the required keys and `extra`.

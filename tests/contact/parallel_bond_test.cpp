@@ -480,5 +480,43 @@ TEST(ParallelBondStrengths, DrawsTruncatedNormalStrengthsAndTheMeansWithoutSprea
     EXPECT_NEAR(sum / n, 2e6, 4 * 0.2e6 / std::sqrt(n));
 }
 
+TEST(ParallelBondMaterial, AReassignedBondHoldsTheStateOfOneBuiltWithTheNewLaw) {
+    // A pair loaded in every mode with law a, then given law b, against the same pair built with b: the
+    // forces and moments follow the new stiffnesses (the displacements are kept), the strengths the new means.
+    ParallelBondParams a = strong_bond(), b = strong_bond();
+    b.bond_effective_modulus_pa = 3.4e9;
+    b.bond_stiffness_ratio = 1.6;
+    b.bond_tensile_strength_pa = 3e11;
+    b.bond_cohesion_pa = 5e11;
+    b.bond_friction_angle_deg = 40.0;
+    Increment d;
+    d.normal_m = 2e-8;
+    d.shear_m = {0, 3e-8, -1e-8};
+    d.twist_rad = 4e-6;
+    d.bend_rad = {0, -2e-6, 5e-6};
+    BondedPair with_a(a, 1e-5), with_b(b, 1e-5);
+    with_a.run(d, 50);
+    with_b.run(d, 50);
+    ParallelBondTable t;
+    t.bond.push_back(with_a.bond);
+    reassign_parallel_bond_material(t, a, b);
+    const ParallelBond &got = t.bond[0], &want = with_b.bond;
+    const auto near = [](double x, double y) { EXPECT_NEAR(x, y, 1e-12 * std::max(std::abs(x), std::abs(y))); };
+    ASSERT_GT(std::abs(want.bond_normal_force_n), 0.0);
+    near(got.bond_normal_stiffness_pa_per_m, want.bond_normal_stiffness_pa_per_m);
+    near(got.bond_shear_stiffness_pa_per_m, want.bond_shear_stiffness_pa_per_m);
+    near(got.bond_normal_force_n, want.bond_normal_force_n);
+    near(got.bond_shear_force_n.x, want.bond_shear_force_n.x);
+    near(got.bond_shear_force_n.y, want.bond_shear_force_n.y);
+    near(got.bond_twist_moment_n_m, want.bond_twist_moment_n_m);
+    near(got.bond_bending_moment_n_m.x, want.bond_bending_moment_n_m.x);
+    near(got.bond_bending_moment_n_m.y, want.bond_bending_moment_n_m.y);
+    near(got.tensile_strength_pa, 3e11);
+    near(got.cohesion_pa, 5e11);
+    near(got.tan_friction_angle, std::tan(40.0 * kPi / 180.0));
+    // The linear part is the linear contact's: untouched.
+    EXPECT_EQ(got.normal_stiffness_n_per_m, with_a.bond.normal_stiffness_n_per_m);
+}
+
 }  // namespace
 }  // namespace crushlab

@@ -95,21 +95,28 @@ TEST_F(SmallSpecimens, SpecimenFileRoundTripsBitExactly) {
 
 TEST_F(SmallSpecimens, AVersion3FileWithElementNormalForcesIsStillRead) {
     // Version 3 held the elements' normal forces between their shear forces and the joints' forces (the
-    // last two arrays, 48 bytes a joint): build such a file from today's bytes (header 24 bytes, checksum 8).
+    // last two arrays, 48 bytes a joint) and, as version 4, no model byte after them (version 5's last
+    // byte, 0 for a flat-jointed specimen): build such files from today's bytes (header 24 bytes, checksum 8).
     const std::string bytes = specimen_bytes(*cylinder_);
     const std::size_t joints = cylinder_->joints.size();
     const std::size_t elements = joints * static_cast<std::size_t>(cylinder_->joints.elements_per_joint);
     ASSERT_GT(joints, 100u);
     const std::string payload = bytes.substr(24, bytes.size() - 32);
+    ASSERT_EQ(payload.back(), '\0');  // the model byte: flat joint
+    const std::string v4_payload = payload.substr(0, payload.size() - 1);
     const std::size_t tail = 48 * joints;
     const std::string normals(8 * elements, '\x7f');  // any values: they are read and dropped
     char magic[8];
     std::copy(bytes.begin(), bytes.begin() + 8, magic);
-    const std::string v3 = seal(magic, 3, payload.substr(0, payload.size() - tail) + normals + payload.substr(payload.size() - tail));
+    const std::string v3 = seal(magic, 3, v4_payload.substr(0, v4_payload.size() - tail) + normals + v4_payload.substr(v4_payload.size() - tail));
     std::uint32_t version = 0;
     const Specimen read = parse_specimen(v3, "v3.clb", &version);
     EXPECT_EQ(version, 3u);
+    EXPECT_EQ(read.model, BondedModel::FlatJoint);
     EXPECT_EQ(specimen_bytes(read), bytes);
+    const Specimen read4 = parse_specimen(seal(magic, 4, v4_payload), "v4.clb", &version);
+    EXPECT_EQ(version, 4u);
+    EXPECT_EQ(specimen_bytes(read4), bytes);
 }
 
 TEST_F(SmallSpecimens, DamagedSpecimenFilesAreRefusedWithTheReason) {

@@ -1,4 +1,5 @@
 #include "io/case_file.hpp"
+#include "io/material_tables.hpp"
 
 #include <unistd.h>
 #include <gtest/gtest.h>
@@ -182,9 +183,12 @@ TEST(Examples, EveryExampleCaseIsValid) {
         const bool calibration = text.find("\n[[factor]]") != std::string::npos;
         const bool lab = !calibration && is_lab_case_text(text);
         const bool genesis = !lab && !calibration && text.find("\n[genesis]") != std::string::npos;
+        // A material file (`paper --material`, a calibration's base.material): the material tables only.
+        const bool material = !lab && !calibration && !genesis && text.find("\n[simulation]") == std::string::npos;
         EXPECT_NO_THROW(calibration ? (void)parse_calibration(text, path)
                         : lab       ? (void)load_lab_case(path)
                         : genesis   ? (void)load_genesis_case(path)
+                        : material  ? (void)load_material_file(path)
                                     : (void)load_case(path))
             << path;
         ++cases;

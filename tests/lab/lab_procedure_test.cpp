@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "core/parallel.hpp"
-#include "lab/lab_test.hpp"
+#include "lab/lab_procedure.hpp"
 #include "support/paper_material.hpp"
 
 namespace crushlab {

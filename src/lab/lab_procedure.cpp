@@ -1,4 +1,4 @@
-#include "lab/lab_test.hpp"
+#include "lab/lab_procedure.hpp"
 
 #include "core/binary_archive.hpp"
 
@@ -267,7 +267,7 @@ void LabTest::step(Simulation& sim) {
             // The split is complete once the second largest fragment holds split_mass_fraction of the mass
             // (counted every 10th sample after the drop); the travel limit stops a sphere that will not split.
             if (split_checks_++ % 10 == 0 &&
-                find_fragments(sim.balls(), sim.joints()).mass_fraction(1) >= spec_.split_mass_fraction) {
+                find_fragments(sim.balls(), sim.bonded_pairs()).mass_fraction(1) >= spec_.split_mass_fraction) {
                 done_ = true;
                 stop_reason_ = "split";
             } else if (travel >= drop_travel_m_ + spec_.split_travel_fraction * peak_travel_m_) {
