@@ -128,6 +128,7 @@ add_library(crushlab_lib
   src/session/fit_command.cpp
   src/session/checkpoint.cpp
   src/session/run_session.cpp
+  src/session/run_streams.cpp
   src/session/run_analysis.cpp
   src/session/run_case.cpp
   src/session/run_lab.cpp

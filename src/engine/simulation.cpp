@@ -368,6 +368,31 @@ void Simulation::gather_forces() {
     // Contacts out of touch are added as they are, without a test (whether a pair touches is a coin toss
     // for the branch predictor): their slots hold zeros, and a sum that starts at +0 and only ever adds is
     // never −0, so adding ±0 leaves its bits as they were.
+    // A bonded model's slots (flat joints, parallel bonds) through its adjacency: ball2's as stored; ball1
+    // gets −F and −M2 − d × F. The pair a few entries ahead (a later ball's, at the end of a ball's list):
+    // its force and moment, which the bond step wrote out of cache's reach on large specimens, fetched early.
+    const auto add_bonded = [this](const Adjacency& adjacency, const Vec3* force, const Vec3* moment2,
+                                   const std::uint32_t* ball2, std::size_t i, Vec3& f, Vec3& m) {
+        if (i + 1 >= adjacency.offsets.size()) return;
+        const std::uint32_t* entries = adjacency.entries.data();
+        const std::size_t entry_count = adjacency.entries.size();
+        for (std::uint32_t e = adjacency.offsets[i]; e < adjacency.offsets[i + 1]; ++e) {
+            if (e + kGatherPrefetchEntries < entry_count) {
+                const std::uint32_t ahead = entries[e + kGatherPrefetchEntries] >> 1;
+                __builtin_prefetch(&force[ahead]);
+                __builtin_prefetch(&moment2[ahead]);
+            }
+            const std::uint32_t entry = entries[e];
+            const std::uint32_t k = entry >> 1;
+            if (entry & 1u) {
+                f += force[k];
+                m += moment2[k];
+            } else {
+                f -= force[k];
+                m -= moment2[k] + cross(balls_.position[ball2[k]] - balls_.position[i], force[k]);
+            }
+        }
+    };
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
         Vec3 f, m;
@@ -387,44 +412,8 @@ void Simulation::gather_forces() {
             f += wall_contacts_.force[k];
             m += wall_contacts_.moment[k];
         }
-        if (i + 1 < joint_adjacency_.offsets.size()) {
-            const JointTable& t = joints_;
-            const std::uint32_t* entries = joint_adjacency_.entries.data();
-            const std::size_t entry_count = joint_adjacency_.entries.size();
-            for (std::uint32_t e = joint_adjacency_.offsets[i]; e < joint_adjacency_.offsets[i + 1]; ++e) {
-                // A joint a few entries ahead (a later ball's, at the end of a ball's list): its force and
-                // moment, which the joint step wrote out of cache's reach on large specimens, fetched early.
-                if (e + kGatherPrefetchEntries < entry_count) {
-                    const std::uint32_t ahead = entries[e + kGatherPrefetchEntries] >> 1;
-                    __builtin_prefetch(&t.force[ahead]);
-                    __builtin_prefetch(&t.moment2[ahead]);
-                }
-                const std::uint32_t entry = entries[e];
-                const std::uint32_t k = entry >> 1;
-                if (entry & 1u) {
-                    f += t.force[k];
-                    m += t.moment2[k];
-                } else {
-                    f -= t.force[k];
-                    m -= t.moment2[k] + cross(balls_.position[t.ball2[k]] - balls_.position[i], t.force[k]);
-                }
-            }
-        }
-        if (i + 1 < bond_adjacency_.offsets.size()) {
-            // Parallel bonds as joints: ball2's slots as stored; ball1 gets −F and −M2 − d × F.
-            const ParallelBondTable& t = bonds_;
-            for (std::uint32_t e = bond_adjacency_.offsets[i]; e < bond_adjacency_.offsets[i + 1]; ++e) {
-                const std::uint32_t entry = bond_adjacency_.entries[e];
-                const std::uint32_t k = entry >> 1;
-                if (entry & 1u) {
-                    f += t.force[k];
-                    m += t.moment2[k];
-                } else {
-                    f -= t.force[k];
-                    m -= t.moment2[k] + cross(balls_.position[t.ball2[k]] - balls_.position[i], t.force[k]);
-                }
-            }
-        }
+        add_bonded(joint_adjacency_, joints_.force.data(), joints_.moment2.data(), joints_.ball2.data(), i, f, m);
+        add_bonded(bond_adjacency_, bonds_.force.data(), bonds_.moment2.data(), bonds_.ball2.data(), i, f, m);
         balls_.force[i] = f;
         balls_.moment[i] = m;
     }

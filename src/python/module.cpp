@@ -198,6 +198,10 @@ PYBIND11_MODULE(_crushlab, m) {
         .def_readonly("source", &PySpecimen::source, "Where it came from.")
         .def_property_readonly("balls", [](const PySpecimen& s) { return s.specimen.balls.size(); }, "Number of balls.")
         .def_property_readonly("joints", [](const PySpecimen& s) { return s.specimen.joints.size(); }, "Number of flat joints.")
+        .def_property_readonly("parallel_bonds", [](const PySpecimen& s) { return s.specimen.bonds.size(); },
+                               "Number of parallel bonds.")
+        .def_property_readonly("bonded_model", [](const PySpecimen& s) { return std::string(bonded_model_table(s.specimen.model)); },
+                               "\"flat_joint\" or \"parallel_bond\".")
         .def("info", [](const PySpecimen& s) { return to_python(report_json(s.specimen).dump()); },
              "The genesis report (`crushlab info --json`) as a dict.")
         .def("save", [](const PySpecimen& s, const std::string& path) { write_specimen(path, s.specimen); }, py::arg("path"),

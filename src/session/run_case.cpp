@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "session/run_session.hpp"
+#include "session/run_streams.hpp"
 #include "session/progress.hpp"
 #include "core/parallel.hpp"
 #include "io/case_build.hpp"
@@ -117,12 +118,11 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
                         c.output.checkpoint_every_steps, {{"case", c.path}}});
     if (session.complete()) return;
     const bool resuming = session.resuming();
-    StreamPosition history_at, cracks_at;
+    RunStreams::Positions streams_at;
     std::vector<std::pair<double, std::string>> series;
     std::uint64_t snapshots = 0;
     session.open([&](BinaryReader& r) {
-        history_at = r.get<StreamPosition>();
-        cracks_at = r.get<StreamPosition>();
+        streams_at = RunStreams::load(r);
         const double earlier_s = r.get<double>();
         snapshots = r.get<std::uint64_t>();
         series = get_series(r);
@@ -133,9 +133,8 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
                      static_cast<unsigned long long>(sim.step_count()));
     const std::filesystem::path& dir = session.dir();
-    CsvWriter csv((dir / "history.csv").string(), history.columns(), resuming ? &history_at : nullptr);
-    std::optional<CrackLogWriter> cracks;
-    if (c.flat_joint || c.parallel_bond) cracks.emplace((dir / "cracks.csv").string(), resuming ? &cracks_at : nullptr);
+    const bool crack_log = c.flat_joint || c.parallel_bond;
+    RunStreams streams(dir, history.columns(), crack_log, resuming ? &streams_at : nullptr);
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     pvd.restore(series);
     auto snapshot = [&]() {
@@ -146,8 +145,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
     };
     // The checkpoint's payload: the streams' positions, the wall time, the snapshots so far and the engine.
     auto payload = [&](BinaryWriter& w) {
-        w.put(csv.position());
-        w.put(cracks ? cracks->position() : StreamPosition{});
+        streams.save(w);
         w.put(session.elapsed_s());
         w.put(snapshots);
         put_series(w, pvd.entries());
@@ -171,21 +169,20 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
                  sim.walls().size(), thread_count());
     if (!resuming) {
         snapshot();
-        csv.row(history.sample(sim));
+        streams.sample(history.sample(sim));
     }
     while (!done()) {
         sim.step();
-        if (cracks && !sim.step_cracks().empty()) cracks->write(sim.step_cracks(), current_load());
+        streams.log_cracks(sim, current_load);
         const std::uint64_t s = sim.step_count();
-        if (s % c.output.history_every_steps == 0) csv.row(history.sample(sim));
+        if (s % c.output.history_every_steps == 0) streams.sample(history.sample(sim));
         if (c.output.vtk_every_steps && s % c.output.vtk_every_steps == 0) snapshot();
         progress.update(std::min(1.0, fraction()), s);
         session.between_steps(s, sim.time_s(), payload);
     }
-    if (sim.step_count() % c.output.history_every_steps != 0) csv.row(history.sample(sim));
+    if (sim.step_count() % c.output.history_every_steps != 0) streams.sample(history.sample(sim));
     if (!c.output.vtk_every_steps || sim.step_count() % c.output.vtk_every_steps != 0) snapshot();
-    csv.flush();
-    if (cracks) cracks->flush();
+    streams.flush();
     const double wall_s = session.elapsed_s();
 
     nlohmann::json j;
@@ -223,11 +220,11 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         j["cracks"] = {{"tension", jc.cracks_tension}, {"shear", jc.cracks_shear}};
         j["parallel_bonds"] = {{"installed", jc.installed}, {"broken", jc.deleted}, {"intact", jc.bonded_elements}};
     }
-    j["outputs"] = {{"history", "history.csv"}, {"history_rows", csv.rows()},
+    j["outputs"] = {{"history", "history.csv"}, {"history_rows", streams.history_rows()},
                     {"vtk_series", c.output.vtk ? "vtk/balls.pvd" : ""}, {"vtk_snapshots", snapshots}};
-    if (cracks) {
+    if (crack_log) {
         j["outputs"]["cracks"] = "cracks.csv";
-        j["outputs"]["crack_rows"] = cracks->rows();
+        j["outputs"]["crack_rows"] = streams.crack_rows();
     }
     session.finish(j);
 
@@ -237,7 +234,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
                  "%zu VTK snapshots in vtk/balls.pvd).\n",
                  static_cast<unsigned long long>(sim.step_count()), sim.time_s(), sim.time_step_s(),
                  format_duration(wall_s).c_str(), thread_count(), j["ball_steps_per_second"].get<double>(),
-                 sim.touching_contacts(), sim.kinetic_energy_j(), o.out_dir.c_str(), csv.rows(), snapshots);
+                 sim.touching_contacts(), sim.kinetic_energy_j(), o.out_dir.c_str(), streams.history_rows(), snapshots);
 }
 
 }  // namespace crushlab

@@ -8,6 +8,7 @@
 
 #include "session/run_analysis.hpp"
 #include "session/run_session.hpp"
+#include "session/run_streams.hpp"
 #include "session/run_profile.hpp"
 #include "session/progress.hpp"
 #include "core/error.hpp"
@@ -141,14 +142,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
 
     // What a checkpoint restores besides the engine and the test.
     nlohmann::json snapshots = nlohmann::json::array();
-    StreamPosition history_at, cracks_at;
+    RunStreams::Positions streams_at;
     std::vector<std::pair<double, std::string>> series;
     // Where the time goes: the stretches before this process (from the checkpoint), and the totals when
     // the load last rose to a new peak (the split between the phases before and after the peak).
     RunProfile profile_before, profile_at_peak;
     session.open([&](BinaryReader& r) {
-        history_at = r.get<StreamPosition>();
-        cracks_at = r.get<StreamPosition>();
+        streams_at = RunStreams::load(r);
         const double earlier_s = r.get<double>();
         snapshots = nlohmann::json::parse(r.string());
         series = get_series(r);
@@ -161,8 +161,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     if (resuming && o.progress)
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
                      static_cast<unsigned long long>(sim.step_count()));
-    CsvWriter history((dir / "history.csv").string(), test.columns(), resuming ? &history_at : nullptr);
-    CrackLogWriter cracks((dir / "cracks.csv").string(), resuming ? &cracks_at : nullptr);
+    RunStreams streams(dir, test.columns(), true, resuming ? &streams_at : nullptr);
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
     pvd.restore(series);
     // A snapshot: the balls as VTK for ParaView and as CSV for the plotting tools (the cross-sections).
@@ -203,7 +202,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         pvd.add(sim.time_s(), name);
         write_joints_vtu((dir / "vtk" / ("joints_" + label + ".vtu")).string(), sim.balls(), sim.bonded_pairs(true));
         write_walls_vtu((dir / "vtk" / ("walls_" + label + ".vtu")).string(), sim.walls(), 1.5 * specimen.vessel.smallest_dimension_m());
-        cracks.flush();
+        streams.flush();
         std::vector<CrackPoint> points;
         for (const CrackRecord& r : read_crack_log((dir / "cracks.csv").string())) {
             int stage = 0;  // the snapshot it first appears in (1: the first after "initial")
@@ -246,7 +245,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
         }
         // Just after failure: the balls carry the cone-core flag (found from the files just written, as
         // `crushlab analyze` finds it).
-        cracks.flush();
+        streams.flush();
         const std::vector<std::int32_t> flags = cone_flags(cone_regions_from_files(o.out_dir, snapshots.back(), cone_params));
         write_snapshot_files(label, nullptr, &flags);
     };
@@ -278,8 +277,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     // The checkpoint's payload: the streams' positions, the wall time, the snapshots so far, the engine, the
     // test and the time profile.
     auto payload = [&](BinaryWriter& w) {
-        w.put(history.position());
-        w.put(cracks.position());
+        streams.save(w);
         w.put(session.elapsed_s());
         w.put_string(snapshots.dump());
         put_series(w, pvd.entries());
@@ -294,7 +292,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     Progress progress(o.progress, sim.step_count(), session.earlier_s());
     if (!resuming) {
         snapshot("initial");
-        history.row(test.sample());
+        streams.sample(test.sample());
     }
     const std::uint64_t balls = sim.balls().size();
     double peak_seen = test.peak_force_n();
@@ -307,14 +305,14 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
             runner.ball_steps += balls;
             auto t1 = ProfileClock::now();
             runner.control_s += std::chrono::duration<double>(t1 - t0).count() - (sim.stage_times().total() - engine0);
-            if (!sim.step_cracks().empty()) {
-                const auto [force, travel] = test.current_load(sim);
-                cracks.write(sim.step_cracks(), CrackLoad{force, travel});
+            if (streams.log_cracks(sim, [&] {
+                    const auto [force, travel] = test.current_load(sim);
+                    return CrackLoad{force, travel};
+                }))
                 runner.crack_log_s += seconds_since(t1);
-            }
             if (test.sampled()) {
                 t1 = ProfileClock::now();
-                history.row(test.sample());
+                streams.sample(test.sample());
                 runner.history_s += seconds_since(t1);
                 if (test.peak_force_n() > peak_seen) {
                     peak_seen = test.peak_force_n();
@@ -340,13 +338,11 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     if (test.fault()) {
         // The last good checkpoint (if any) is kept; the streamed files hold the run up to the fault.
-        history.flush();
-        cracks.flush();
+        streams.flush();
         write_status("failed", *test.fault());
         throw PhysicsFailure(*test.fault());
     }
-    history.flush();
-    cracks.flush();
+    streams.flush();
     // The final state: recorded always (the analysis reads it back), then analysed, then written with each
     // ball's fragment and cone-core flag.
     const RunProfile profile = profile_now();
@@ -395,8 +391,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
                      {"diameter_m", specimen.vessel.diameter_m},
                      {"height_m", specimen.vessel.height_m}};
     if (!material_override.is_null()) j["specimen"]["material_override"] = material_override;
-    j["outputs"] = {{"history", "history.csv"}, {"history_rows", history.rows()}, {"cracks", "cracks.csv"},
-                    {"crack_rows", cracks.rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
+    j["outputs"] = {{"history", "history.csv"}, {"history_rows", streams.history_rows()}, {"cracks", "cracks.csv"},
+                    {"crack_rows", streams.crack_rows()}, {"fragments", "fragments.csv"}, {"vtk_series", c.vtk ? "vtk/balls.pvd" : ""},
                     {"snapshots", snapshots}};
     const RunAnalysis analysis = analyze_run_directory(o.out_dir, j, cone_params);
     // The final balls with their fragment; the cone core is marked in the failure snapshot it was found in.

@@ -52,3 +52,29 @@ def test_a_damaged_specimen_file_raises_case_error(tmp_path):
         raise AssertionError("a damaged file was read")
     except crushlab.CaseError as e:
         assert e.file == str(path)
+
+
+def test_a_parallel_bonded_specimen_bonds_the_flat_jointed_ones_pairs_and_steps(tmp_path):
+    # The suite's genesis case with the parallel bond in place of the flat joint (the same linear E*, kappa*,
+    # mu and gap): the same packing, a bond on every pair a joint holds there.
+    text = open(GENESIS).read()
+    head = text[: text.index("[flat_joint]")]
+    case = tmp_path / "pb.toml"
+    case.write_text(head + "[linear]\neffective_modulus_pa = 8.0e9\nstiffness_ratio = 3.0\nfriction = 0.577\n"
+                    "[parallel_bond]\nbond_effective_modulus_pa = 4.7e9\nbond_stiffness_ratio = 3.0\n"
+                    "bond_tensile_strength_pa = 16e6\nbond_cohesion_pa = 16e6\nbond_friction_angle_deg = 30\n"
+                    "installation_gap_m = 2.0e-4\n")
+    flat = crushlab.genesis(GENESIS, threads=1)
+    bonded = crushlab.genesis(str(case), threads=1)
+    assert (flat.bonded_model, bonded.bonded_model) == ("flat_joint", "parallel_bond")
+    assert bonded.joints == 0 and bonded.parallel_bonds == flat.joints > 0
+    assert np.array_equal(bonded.radii(), flat.radii())  # the same packing (released differently)
+    assert bonded.info()["bonded_model"] == "parallel_bond" and bonded.info()["joints"] == flat.joints
+    path = str(tmp_path / "pb.clb")
+    bonded.save(path)
+    assert crushlab.load_specimen(path).parallel_bonds == bonded.parallel_bonds
+    sim = crushlab.Simulation.from_specimen(path, damping=0.7)
+    sim.step(200)
+    counts = sim.joint_counts()
+    assert counts["installed"] == bonded.parallel_bonds
+    assert counts["bonded_elements"] == bonded.parallel_bonds  # nothing loads it: nothing breaks
