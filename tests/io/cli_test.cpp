@@ -124,6 +124,18 @@ TEST_F(Cli, MissingCaseFileAndBadOptionsExitTwo) {
     EXPECT_NE(warmup.err.find("--lab"), std::string::npos) << warmup.err;
 }
 
+TEST_F(Cli, APaperMaterialFileWithoutItsLinearPartExitsTwoNamingItAndWritesNothing) {
+    // A parallel bond needs its linear part ([linear]): refused before any run, naming the file and the table.
+    const fs::path m = write("pb.toml", "[parallel_bond]\nbond_effective_modulus_pa = 4e9\nbond_stiffness_ratio = 3\n"
+                                        "bond_tensile_strength_pa = 16e6\nbond_cohesion_pa = 16e6\n"
+                                        "bond_friction_angle_deg = 30\ninstallation_gap_m = 2e-4\n");
+    const Result r = crushlab("paper --quick --out " + (dir_ / "paper").string() + " --material " + m.string(), dir_);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("pb.toml"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("linear"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "paper"));
+}
+
 const std::string kGenesis = std::string(R"([genesis]
 vessel = "sphere"
 diameter_m = 0.008
