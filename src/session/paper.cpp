@@ -105,9 +105,10 @@ std::string paper_report(const std::vector<PaperSeedRun>& runs, const nlohmann::
         return r + cell(mean(v));
     };
 
-    std::string r = "# crushlab: the paper's tests on its calibrated gypsum\n\n";
     const nlohmann::json& first = runs.front().summaries;
     const bool paper_material = !(first.contains("ucs") && first["ucs"].value("bonded_model", "flat_joint") == "parallel_bond");
+    std::string r = paper_material ? "# crushlab: the paper's tests on its calibrated gypsum\n\n"
+                                   : "# crushlab: the paper's tests on a parallel-bonded gypsum\n\n";
     r += "Reference: " + t["source"].get<std::string>() + ". Material: " +
          (paper_material ? std::string("the paper's Table 3 (E* 8 GPa, κ* 3, μ 0.577, σ_c 4 MPa, c 23 MPa, φ 30°), no tuning")
                          : std::string("parallel bonds (`--material`; the [parallel_bond] and [linear] tables of cases/*.toml), not the paper's flat joint")) +

@@ -92,5 +92,17 @@ TEST(PaperReport, OneSeedKeepsOneValueColumn) {
     EXPECT_NE(r.find("](ball_plane/plots/curve.png)"), std::string::npos);
 }
 
+TEST(PaperReport, SaysWhichModelRan) {
+    PaperSeedRun run = seed_run(1, 40e6, 2.0e6, 7000.0);
+    const std::string flat = paper_report(run.summaries, targets(), false, false);
+    EXPECT_NE(flat.find("on its calibrated gypsum"), std::string::npos);
+    EXPECT_NE(flat.find("Material: the paper's Table 3"), std::string::npos);
+    for (const char* test : {"ucs", "brazilian", "ball_plane"}) run.summaries[test]["bonded_model"] = "parallel_bond";
+    const std::string bonded = paper_report(run.summaries, targets(), false, false);
+    EXPECT_NE(bonded.find("on a parallel-bonded gypsum"), std::string::npos) << bonded.substr(0, 400);
+    EXPECT_NE(bonded.find("Material: parallel bonds"), std::string::npos);
+    EXPECT_EQ(bonded.find("Table 3 (E* 8 GPa"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace crushlab
