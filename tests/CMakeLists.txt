@@ -74,6 +74,7 @@ if(CRUSHLAB_PYTHON)
     test_specimen.py
     test_calibration.py
     test_examples.py
+    test_tools.py
   )
   foreach(_file IN LISTS CRUSHLAB_PYTEST_FILES)
     get_filename_component(_name "${_file}" NAME_WE)

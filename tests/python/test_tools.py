@@ -1,0 +1,42 @@
+"""The analysis scripts in tools/ that read benchmark reports (docs/performance.md)."""
+import json
+import os
+import subprocess
+import sys
+
+from conftest import SOURCE
+
+KERNEL_SPLIT = os.path.join(SOURCE, "tools", "kernel_split.py")
+
+
+def lab_window(path, warmup, steps, intact, broken, intact_ns, broken_ns, other_s):
+    """A `crushlab bench --lab` report whose joint stage took intact·intact_ns + broken·broken_ns."""
+    joints_s = (intact * intact_ns + broken * broken_ns) * 1e-9
+    report = {"threads": 1, "steps": steps, "warmup_steps": warmup, "wall_s": joints_s + other_s,
+              "ball_steps_per_second": 2247 * steps / (joints_s + other_s),
+              "stages_s": {"joints": joints_s, "gather": other_s},
+              "window": {"joint_steps": {"all": intact + broken, "intact_kernel": intact,
+                                         "unbonded_kernel": broken, "reference": 0}}}
+    with open(path, "w") as f:
+        json.dump(report, f)
+    return str(path)
+
+
+def test_kernel_split_recovers_each_kernels_cost_per_joint_step(tmp_path):
+    pre = lab_window(tmp_path / "pre.json", 0, 33000, 319_038_535, 1_867_111, 33.0, 270.0, 4.0)
+    post = lab_window(tmp_path / "post.json", 33000, 40000, 246_913_899, 30_921_043, 33.0, 270.0, 6.0)
+    r = subprocess.run([sys.executable, KERNEL_SPLIT, pre, post], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    first = r.stdout.splitlines()[0]
+    assert "intact 33.0 ns" in first and "broken-element 270.0 ns" in first and "(8.2 x)" in first
+    # The second window's broken-element kernel: 30,921,043 joint-steps at 270 ns = 8.35 s.
+    assert "broken-element kernel 8.35 s" in r.stdout.splitlines()[2]
+
+
+def test_kernel_split_refuses_two_windows_of_the_same_mix(tmp_path):
+    a = lab_window(tmp_path / "a.json", 0, 1000, 900, 100, 30.0, 250.0, 1.0)
+    b = lab_window(tmp_path / "b.json", 1000, 2000, 1800, 200, 30.0, 250.0, 1.0)
+    r = subprocess.run([sys.executable, KERNEL_SPLIT, a, b], capture_output=True, text=True)
+    assert r.returncode == 2 and "same kernel mix" in r.stderr
+    r = subprocess.run([sys.executable, KERNEL_SPLIT, a], capture_output=True, text=True)
+    assert r.returncode == 2 and "usage" in r.stderr
