@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include "core/parallel.hpp"
 #include "lab/lab_procedure.hpp"
@@ -107,21 +110,40 @@ TEST(LabTest, PlatenWorkBoundsTheEnergyTheSpecimenHoldsBeforeItCracks) {
     EXPECT_GT(checked, 10);
 }
 
-TEST(LabTest, ANonFiniteForceStopsTheRunNamingTheBall) {
+// Steps the small UCS to step 205, lets `inject` spoil one ball (the store index it returns), steps on until the
+// test stops, and returns the fault with the spoiled ball's id.
+template <class Inject>
+std::pair<std::string, std::uint64_t> fault_after(Inject inject) {
     SmallUcs u;
-    Simulation& sim = u.sim;
-    LabTest& test = u.test;
-    for (int k = 0; k < 205; ++k) test.step(sim);
-    ASSERT_FALSE(test.done());
-    const std::size_t victim = sim.balls().size() / 2;
-    sim.balls().applied_force[victim] = {std::nan(""), 0.0, 0.0};
-    for (int guard = 0; !test.done() && guard < 1000; ++guard) test.step(sim);
-    ASSERT_TRUE(test.fault());
-    EXPECT_EQ(test.stop_reason(), "fault");
-    const std::string& why = *test.fault();
-    EXPECT_NE(why.find("ball " + std::to_string(sim.balls().id[victim]) + " has a non-finite"), std::string::npos) << why;
+    for (int k = 0; k < 205; ++k) u.test.step(u.sim);
+    EXPECT_FALSE(u.test.done());
+    const std::size_t victim = inject(u.sim.balls());
+    for (int guard = 0; !u.test.done() && guard < 1000; ++guard) u.test.step(u.sim);
+    EXPECT_TRUE(u.test.fault());
+    EXPECT_EQ(u.test.stop_reason(), "fault");
+    return {u.test.fault().value_or(""), u.sim.balls().id[victim]};
+}
+
+TEST(LabTest, ANonFiniteForceStopsTheRunNamingTheBall) {
+    const auto [why, id] = fault_after([](BallStore& b) {
+        const std::size_t victim = b.size() / 2;
+        b.applied_force[victim] = {std::nan(""), 0.0, 0.0};
+        return victim;
+    });
+    EXPECT_NE(why.find("ball " + std::to_string(id) + " has a non-finite"), std::string::npos) << why;
     EXPECT_NE(why.find("time step"), std::string::npos) << why;
     EXPECT_EQ(why.rfind("step 206: ball", 0), 0u) << why;  // found in the step after the injection
+}
+
+TEST(LabTest, AnInfiniteSpinStopsTheRunInTheNextStep) {
+    // Infinity, not NaN: the every-step finiteness check takes both.
+    const auto [why, id] = fault_after([](BallStore& b) {
+        const std::size_t victim = b.size() / 3;
+        b.spin[victim] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+        return victim;
+    });
+    EXPECT_NE(why.find(" has a non-finite"), std::string::npos) << why;
+    EXPECT_EQ(why.rfind("step 206: ball", 0), 0u) << why;
 }
 
 TEST(LabTest, SmallBrazilianDiskCracksAlongTheLoadedDiameter) {
