@@ -15,16 +15,20 @@ import sys
 
 
 def window(path):
-    w = json.load(open(path))
+    """A report, its joint-steps in the intact and in the broken-element instance, its joint-stage seconds.
+    The few joint-steps of the one-joint reference path (0.003 % after the quick run's peak) are left out."""
+    with open(path) as f:
+        w = json.load(f)
     js = w["window"]["joint_steps"]
-    return w, js["intact_kernel"], js["unbonded_kernel"], js["reference"], w["stages_s"]["joints"]
+    return w, js["intact_kernel"], js["unbonded_kernel"], w["stages_s"]["joints"]
 
 
 def main(argv):
     if len(argv) != 3:
         print("usage: tools/kernel_split.py PRE.json POST.json", file=sys.stderr)
         return 2
-    (w1, a1, b1, _, s1), (w2, a2, b2, _, s2) = window(argv[1]), window(argv[2])
+    first, second = window(argv[1]), window(argv[2])
+    (w1, a1, b1, s1), (_, a2, b2, s2) = first, second
     det = a1 * b2 - a2 * b1
     if det == 0:
         print("kernel_split: the two windows have the same kernel mix; nothing to solve", file=sys.stderr)
@@ -33,7 +37,7 @@ def main(argv):
     broken = (a1 * s2 - a2 * s1) / det
     print(f"threads {w1['threads']}: intact {intact * 1e9:.1f} ns, broken-element {broken * 1e9:.1f} ns "
           f"per joint-step ({broken / intact:.1f} x)")
-    for name, (w, a, b, r, s) in (("first", (w1, a1, b1, None, s1)), ("second", (w2, a2, b2, None, s2))):
+    for name, (w, a, b, s) in (("first", first), ("second", second)):
         wall = w["wall_s"]
         print(f"  {name} window: {w['steps']} steps after {w['warmup_steps']}, {w['ball_steps_per_second']:.3e} ball-steps/s; "
               f"joint stage {s:.2f} s ({s / wall * 100:.0f} % of {wall:.2f} s), broken-element kernel {b * broken:.2f} s "
