@@ -30,6 +30,8 @@ VARIANTS = {
     "plate_modulus_3gpa": {("test", "platen_modulus_pa"): "3.0e9"},
     "deletion_pfc": {("flat_joint", "deletion_rule"): '"pfc"'},
     "origin_random": {("flat_joint", "element_origin"): '"random"'},
+    # The paper's 2650 kg/m3 as the balls' own density (PFC's cm_densityCode 0) instead of the bulk one.
+    "grain_density_2650": {("genesis", "bulk_density_kg_per_m3"): None, ("genesis", "grain_density_kg_per_m3"): "2650.0"},
 }
 # The quick sizes of `crushlab paper --quick` (src/session/paper.cpp).
 QUICK = {"ucs": {"diameter_m": "0.016", "height_m": "0.032"},
@@ -38,13 +40,16 @@ QUICK = {"ucs": {"diameter_m": "0.016", "height_m": "0.032"},
 
 
 def set_key(text, table, key, value):
-    """Replaces `key = ...` inside [table], or adds it at the table's end."""
+    """Replaces `key = ...` inside [table], or adds it at the table's end; value None removes the key."""
     head = re.search(r"(?m)^\[%s\]\s*$" % re.escape(table), text)
     if not head:
         raise SystemExit("fidelity_study.py: the case has no [%s] table" % table)
     nxt = re.search(r"(?m)^\[", text[head.end():])
     end = head.end() + (nxt.start() if nxt else len(text) - head.end())
     body = text[head.end():end]
+    if value is None:
+        body = re.sub(r"(?m)^%s = .*\n" % re.escape(key), "", body)
+        return text[:head.end()] + body + text[end:]
     body, n = re.subn(r"(?m)^%s = .*$" % re.escape(key), "%s = %s" % (key, value), body)
     if n == 0:
         body = body.rstrip("\n") + "\n%s = %s\n\n" % (key, value)

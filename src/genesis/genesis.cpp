@@ -162,7 +162,7 @@ std::vector<BallSpec> cloud(const GenesisSpec& s) {
         BallSpec& ball = balls[k];
         ball.id = k + 1;
         ball.radius_m = 0.5 * rng.uniform(a, b);
-        ball.density_kg_per_m3 = s.bulk_density_kg_per_m3;
+        ball.density_kg_per_m3 = s.packing_density_kg_per_m3();
         do {
             ball.position_m = {rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y), rng.uniform(-half.z, half.z)};
         } while (!inside(s.vessel, ball.position_m, ball.radius_m));
@@ -212,7 +212,7 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
             b.id = k + 1;
             b.position_m = {s.imported[k][0], s.imported[k][1], s.imported[k][2]};
             b.radius_m = s.imported[k][3];
-            b.density_kg_per_m3 = s.bulk_density_kg_per_m3;
+            b.density_kg_per_m3 = s.packing_density_kg_per_m3();
             sim.balls().add(b);
         }
         say("import", std::to_string(sim.balls().size()) + " balls");
@@ -292,11 +292,12 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     relax(sim, s.equilibrium_ratio, 20000);
     say("release", fmt("residual pressure %.3g Pa, unbalanced ratio %.2e", residual, unbalanced_ratio(sim)));
 
-    // Ball density from the bulk density: ρ_ball = ρ_bulk · V_specimen / ΣV_balls.
+    // Ball density from the bulk density, ρ_ball = ρ_bulk · V_specimen / ΣV_balls, or the grain density as given.
     BallStore& b = sim.balls();
     double ball_volume = 0.0;
     for (std::size_t i = 0; i < b.size(); ++i) ball_volume += 4.0 / 3.0 * std::numbers::pi * std::pow(b.radius[i], 3);
-    const double ball_density = s.bulk_density_kg_per_m3 * s.vessel.volume_m3() / ball_volume;
+    const double ball_density = s.grain_density_kg_per_m3 > 0.0 ? s.grain_density_kg_per_m3
+                                                                 : s.bulk_density_kg_per_m3 * s.vessel.volume_m3() / ball_volume;
     for (std::size_t i = 0; i < b.size(); ++i) b.set_density(i, ball_density);
 
     Specimen out;

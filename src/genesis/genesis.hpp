@@ -32,6 +32,11 @@ struct GenesisSpec {
     double ball_diameter_min_m = 1.0e-3;
     double ball_diameter_max_m = 1.6e-3;
     double bulk_density_kg_per_m3 = 2650.0;  ///< density of the specimen, porosity included
+    /// > 0: the balls' own density [kg/m³] instead (PFC's grain density, cm_densityCode 0); the balls are
+    /// packed at this density, as they are at the bulk density otherwise, so one value gives one packing.
+    double grain_density_kg_per_m3 = 0.0;
+    /// The density the balls are packed at: the grain density if set, else the bulk density's value.
+    double packing_density_kg_per_m3() const { return grain_density_kg_per_m3 > 0.0 ? grain_density_kg_per_m3 : bulk_density_kg_per_m3; }
     double cloud_porosity = 0.35;            ///< porosity of the initial (overlapping) cloud
     double material_pressure_pa = 1e5;       ///< P_m of the radius scaling
     double pressure_tolerance = 0.01;        ///< relative

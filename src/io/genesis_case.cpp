@@ -106,7 +106,19 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
             r.fail("vessel", r.node("vessel"), what);
         }
     }
-    s.bulk_density_kg_per_m3 = r.number("bulk_density_kg_per_m3", Range::positive());
+    // The density as a bulk value (porosity included) or as the balls' own: one of the two keys.
+    if (r.has("bulk_density_kg_per_m3") == r.has("grain_density_kg_per_m3"))
+        r.fail(r.has("bulk_density_kg_per_m3") ? "grain_density_kg_per_m3" : "bulk_density_kg_per_m3",
+               r.has("bulk_density_kg_per_m3") ? r.node("grain_density_kg_per_m3") : nullptr,
+               r.has("bulk_density_kg_per_m3")
+                   ? "cannot be given with bulk_density_kg_per_m3: give the specimen's bulk density or the balls' grain density, not both"
+                   : "is required (or grain_density_kg_per_m3): the specimen's density, porosity included");
+    if (r.has("grain_density_kg_per_m3")) {
+        s.grain_density_kg_per_m3 = r.number("grain_density_kg_per_m3", Range::positive());
+        s.bulk_density_kg_per_m3 = 0.0;
+    } else {
+        s.bulk_density_kg_per_m3 = r.number("bulk_density_kg_per_m3", Range::positive());
+    }
     s.cloud_porosity = r.number_or("cloud_porosity", 0.35, {0.2, 0.9, false, false});
     s.material_pressure_pa = r.number_or("material_pressure_pa", 1e5, Range::positive());
     s.equilibrium_ratio = r.number_or("equilibrium_ratio", 1e-2, {0.0, 0.1, true, false});

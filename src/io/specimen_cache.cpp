@@ -28,6 +28,7 @@ std::string genesis_inputs_text(const GenesisSpec& s) {
     put(t, "d_min", s.ball_diameter_min_m);
     put(t, "d_max", s.ball_diameter_max_m);
     put(t, "bulk_density", s.bulk_density_kg_per_m3);
+    if (s.grain_density_kg_per_m3 > 0.0) put(t, "grain_density", s.grain_density_kg_per_m3);  // (a bulk key stays as it was)
     put(t, "cloud_porosity", s.cloud_porosity);
     put(t, "material_pressure", s.material_pressure_pa);
     put(t, "pressure_tolerance", s.pressure_tolerance);

@@ -159,6 +159,30 @@ TEST(Genesis, SameSeedSameBitsOnOneAndTwoThreadsAndAnotherSeedSamePorosity) {
 namespace crushlab {
 namespace {
 
+// The balls are packed at the density's value either way, so a grain density of the bulk density's value
+// packs and bonds the same balls; only the final density differs, by the specimen's own porosity:
+// ρ_ball = ρ_bulk·V/ΣV = ρ_bulk/(1 − n) against the grain value itself.
+TEST(Genesis, AGrainDensityPacksTheSameBallsAndGivesThemThatDensity) {
+    set_thread_count(2);
+    GenesisSpec g = small(VesselSpec::Shape::Sphere);
+    g.vessel.diameter_m = 0.007;
+    const Specimen bulk = run_genesis(g);
+    g.bulk_density_kg_per_m3 = 0.0;
+    g.grain_density_kg_per_m3 = 2650.0;
+    const Specimen grain = run_genesis(g);
+    ASSERT_EQ(grain.balls.size(), bulk.balls.size());
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < bulk.balls.size(); ++i) {
+        moved += !(grain.balls[i].position_m == bulk.balls[i].position_m && grain.balls[i].radius_m == bulk.balls[i].radius_m);
+        EXPECT_EQ(grain.balls[i].density_kg_per_m3, 2650.0);
+        EXPECT_NEAR(bulk.balls[i].density_kg_per_m3, 2650.0 / (1.0 - bulk.report.porosity), 1e-9 * 2650.0);
+    }
+    EXPECT_EQ(moved, 0u);
+    EXPECT_EQ(grain.report.joints, bulk.report.joints);
+    EXPECT_EQ(grain.report.ball_density_kg_per_m3, 2650.0);
+    EXPECT_GT(bulk.report.ball_density_kg_per_m3, 1.4 * 2650.0);  // porosity about 0.35–0.45 at this size
+}
+
 TEST(Genesis, ImportedPackingIsBondedWithTheSameRuleAndDensity) {
     // Four balls in a row along x, gaps 0, 0.1 mm and 0.3 mm: with g_i = 0.2 mm two joints form.
     GenesisSpec s = small(VesselSpec::Shape::Box);

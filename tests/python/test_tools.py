@@ -40,3 +40,21 @@ def test_kernel_split_refuses_two_windows_of_the_same_mix(tmp_path):
     assert r.returncode == 2 and "same kernel mix" in r.stderr
     r = subprocess.run([sys.executable, KERNEL_SPLIT, a], capture_output=True, text=True)
     assert r.returncode == 2 and "usage" in r.stderr
+
+
+def test_fidelity_study_changes_adds_and_removes_a_cases_keys():
+    sys.path.insert(0, os.path.join(SOURCE, "tools"))
+    try:
+        import fidelity_study
+    finally:
+        sys.path.pop(0)
+    text = "[genesis]\nbulk_density_kg_per_m3 = 2650.0\nseed = 1\n\n[flat_joint]\nfriction = 0.577\n"
+    # The grain-density variant: one key out of [genesis], another in; [flat_joint] untouched.
+    changed = text
+    for (table, key), value in fidelity_study.VARIANTS["grain_density_2650"].items():
+        changed = fidelity_study.set_key(changed, table, key, value)
+    genesis, flat_joint = changed.split("[flat_joint]")
+    assert "bulk_density_kg_per_m3" not in genesis
+    assert "grain_density_kg_per_m3 = 2650.0" in genesis and "seed = 1" in genesis
+    assert flat_joint == "\nfriction = 0.577\n"
+    assert "seed = 7" in fidelity_study.set_key(text, "genesis", "seed", "7")
