@@ -1,5 +1,6 @@
-"""The analysis scripts in tools/ that read benchmark reports (docs/performance.md)."""
+"""The analysis scripts in tools/ that read benchmark reports (docs/performance.md) and run directories, and the studies' case editing."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -58,3 +59,34 @@ def test_fidelity_study_changes_adds_and_removes_a_cases_keys():
     assert "grain_density_kg_per_m3 = 2650.0" in genesis and "seed = 1" in genesis
     assert flat_joint == "\nfriction = 0.577\n"
     assert "seed = 7" in fidelity_study.set_key(text, "genesis", "seed", "7")
+
+
+def test_plate_contacts_counts_the_balls_each_plate_touches_and_the_force_they_carry(tmp_path):
+    run = tmp_path / "run"
+    (run / "snapshots").mkdir(parents=True)
+    json.dump({"test": "ball_plane", "choices": {"platen_modulus_pa": 8e9}}, open(run / "summary.json", "w"))
+    header = "id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,mass_kg\n"
+
+    def write(name, rows):
+        with open(run / "snapshots" / name, "w") as f:
+            f.write(header + "".join("%d,%r,%r,%r,%r,0,0,0,1\n" % ((k + 1,) + b) for k, b in enumerate(rows)))
+
+    r = 0.5e-3
+    # Plates at z = ±10 mm; a ball on each plate, one 0.02 mm below the top, one in the middle.
+    write("balls_initial.csv", [(0.0, 0.0, 0.01 - r, r), (1e-3, 0.0, 0.01 - r - 2e-5, r),
+                                (0.0, 0.0, 0.0, r), (0.0, 0.0, -0.01 + r, r)])
+    # The top plate has moved down 0.05 mm; the balls have not moved: overlaps 0.05 and 0.03 mm at the top,
+    # none at the bottom (the bottom ball only touches).
+    write("balls_force_100.0_n.csv", [(0.0, 0.0, 0.01 - r, r), (1e-3, 0.0, 0.01 - r - 2e-5, r),
+                                      (0.0, 0.0, 0.0, r), (0.0, 0.0, -0.01 + r + 1e-6, r)])
+    with open(run / "history.csv", "w") as f:
+        f.write("step,displacement_m,force_n\n0,0,0\n10,4e-5,80\n20,5e-5,100.5\n")
+    out = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "plate_contacts.py"), str(run)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    row = out.stdout.splitlines()[2].split("|")
+    assert row[3].strip() == "0.050 mm" and row[4].strip() == "2 / 0"
+    carried = math.pi * r * 8e9 * (5e-5 + 3e-5)  # 1005 N
+    assert row[5].strip() == "%.0f N" % carried
+    assert row[6].strip() == "1.00 mm" and row[7].strip() == "0.050 / 0.000 mm"
+    assert row[8].strip() == "0.000 mm (0 %)"
