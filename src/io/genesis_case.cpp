@@ -107,13 +107,14 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
         }
     }
     // The density as a bulk value (porosity included) or as the balls' own: one of the two keys.
-    if (r.has("bulk_density_kg_per_m3") == r.has("grain_density_kg_per_m3"))
-        r.fail(r.has("bulk_density_kg_per_m3") ? "grain_density_kg_per_m3" : "bulk_density_kg_per_m3",
-               r.has("bulk_density_kg_per_m3") ? r.node("grain_density_kg_per_m3") : nullptr,
-               r.has("bulk_density_kg_per_m3")
-                   ? "cannot be given with bulk_density_kg_per_m3: give the specimen's bulk density or the balls' grain density, not both"
-                   : "is required (or grain_density_kg_per_m3): the specimen's density, porosity included");
-    if (r.has("grain_density_kg_per_m3")) {
+    const bool bulk = r.has("bulk_density_kg_per_m3"), grain = r.has("grain_density_kg_per_m3");
+    if (bulk && grain)
+        r.fail("grain_density_kg_per_m3", r.node("grain_density_kg_per_m3"),
+               "cannot be given with bulk_density_kg_per_m3: give the specimen's bulk density or the balls' grain density, not both");
+    if (!bulk && !grain)
+        r.fail("bulk_density_kg_per_m3", nullptr,
+               "is required (or grain_density_kg_per_m3): the specimen's density, porosity included");
+    if (grain) {
         s.grain_density_kg_per_m3 = r.number("grain_density_kg_per_m3", Range::positive());
         s.bulk_density_kg_per_m3 = 0.0;
     } else {
