@@ -32,6 +32,10 @@ VARIANTS = {
     "origin_random": {("flat_joint", "element_origin"): '"random"'},
     # The paper's 2650 kg/m3 as the balls' own density (PFC's cm_densityCode 0) instead of the bulk one.
     "grain_density_2650": {("genesis", "bulk_density_kg_per_m3"): None, ("genesis", "grain_density_kg_per_m3"): "2650.0"},
+    # PFC's vessels are faceted, 12 facets round (docs/genesis.md): a vertex at the sphere's poles and, for
+    # the disk, at the Brazilian test's loading axis (x); rotated by half a facet, a flat faces the platens.
+    "vessel_facets_12": {("genesis", "vessel_facets"): "12"},
+    "vessel_facets_12_flat": {("genesis", "vessel_facets"): "12", ("genesis", "vessel_facet_rotation_deg"): "15.0"},
 }
 # The quick sizes of `crushlab paper --quick` (src/session/paper.cpp).
 QUICK = {"ucs": {"diameter_m": "0.016", "height_m": "0.032"},

@@ -14,11 +14,86 @@
 
 namespace crushlab {
 
+namespace {
+
+/// The faceted sphere's faces (triangles at the poles, planar quads between), each wound the same way.
+std::vector<std::vector<Vec3>> sphere_facets(const VesselSpec& v) {
+    const int n = v.facets, bands = v.facets / 2;
+    const double radius = 0.5 * v.diameter_m, rotation = v.facet_rotation_deg * std::numbers::pi / 180.0;
+    const auto vertex = [&](int band, int j) {
+        const double theta = std::numbers::pi * band / bands, phi = rotation + 2.0 * std::numbers::pi * j / n;
+        if (band == 0) return Vec3{0, 0, radius};
+        if (band == bands) return Vec3{0, 0, -radius};
+        return Vec3{radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta)};
+    };
+    std::vector<std::vector<Vec3>> faces;
+    for (int band = 0; band < bands; ++band)
+        for (int j = 0; j < n; ++j) {
+            if (band == 0) faces.push_back({vertex(0, 0), vertex(1, j), vertex(1, j + 1)});
+            else if (band == bands - 1) faces.push_back({vertex(band, j), vertex(bands, 0), vertex(band, j + 1)});
+            else faces.push_back({vertex(band, j), vertex(band + 1, j), vertex(band + 1, j + 1), vertex(band, j + 1)});
+        }
+    return faces;
+}
+
+/// The cylinder's polygonal cross-section: area and perimeter of the regular polygon inscribed in the circle.
+double polygon_area(const VesselSpec& v) {
+    const double r = 0.5 * v.diameter_m;
+    return 0.5 * v.facets * r * r * std::sin(2.0 * std::numbers::pi / v.facets);
+}
+double polygon_perimeter(const VesselSpec& v) { return v.facets * v.diameter_m * std::sin(std::numbers::pi / v.facets); }
+
+}  // namespace
+
+std::vector<VesselSpec::Plane> VesselSpec::facet_planes() const {
+    std::vector<Plane> planes;
+    if (facets <= 0 || shape == Shape::Box) return planes;
+    if (shape == Shape::Cylinder) {
+        const double r = 0.5 * diameter_m, rotation = facet_rotation_deg * std::numbers::pi / 180.0;
+        for (int j = 0; j < facets; ++j) {
+            const double phi = rotation + 2.0 * std::numbers::pi * j / facets, mid = phi + std::numbers::pi / facets;
+            planes.push_back({{r * std::cos(phi), r * std::sin(phi), 0.0}, {-std::cos(mid), -std::sin(mid), 0.0}});
+        }
+        return planes;
+    }
+    for (const std::vector<Vec3>& f : sphere_facets(*this)) {
+        Vec3 n = normalized(cross(f[1] - f[0], f[2] - f[0]));
+        if (dot(n, f[0]) > 0.0) n = n * -1.0;  // into the vessel, towards the centre
+        planes.push_back({f[0], n});
+    }
+    return planes;
+}
+
 double VesselSpec::volume_m3() const {
     switch (shape) {
         case Shape::Box: return box_size_m.x * box_size_m.y * box_size_m.z;
-        case Shape::Cylinder: return std::numbers::pi / 4.0 * diameter_m * diameter_m * height_m;
-        case Shape::Sphere: return std::numbers::pi / 6.0 * diameter_m * diameter_m * diameter_m;
+        case Shape::Cylinder:
+            return (facets > 0 ? polygon_area(*this) : std::numbers::pi / 4.0 * diameter_m * diameter_m) * height_m;
+        case Shape::Sphere: {
+            if (facets <= 0) return std::numbers::pi / 6.0 * diameter_m * diameter_m * diameter_m;
+            double volume = 0.0;  // tetrahedra from the centre, each face fanned from its first vertex
+            for (const std::vector<Vec3>& f : sphere_facets(*this))
+                for (std::size_t k = 1; k + 1 < f.size(); ++k) volume += std::abs(dot(f[0], cross(f[k], f[k + 1]))) / 6.0;
+            return volume;
+        }
+    }
+    return 0.0;
+}
+
+double VesselSpec::surface_area_m2() const {
+    const Vec3& s = box_size_m;
+    switch (shape) {
+        case Shape::Box: return 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x);
+        case Shape::Cylinder:
+            if (facets > 0) return polygon_perimeter(*this) * height_m + 2.0 * polygon_area(*this);
+            return std::numbers::pi * diameter_m * height_m + std::numbers::pi / 2.0 * diameter_m * diameter_m;
+        case Shape::Sphere: {
+            if (facets <= 0) return std::numbers::pi * diameter_m * diameter_m;
+            double area = 0.0;
+            for (const std::vector<Vec3>& f : sphere_facets(*this))
+                for (std::size_t k = 1; k + 1 < f.size(); ++k) area += 0.5 * norm(cross(f[k] - f[0], f[k + 1] - f[0]));
+            return area;
+        }
     }
     return 0.0;
 }
@@ -41,6 +116,19 @@ std::vector<Wall> vessel_walls(const VesselSpec& v) {
     std::vector<Wall> walls;
     if (v.shape == VesselSpec::Shape::Box) {
         walls = box_walls(v.box_size_m * -0.5, v.box_size_m * 0.5);
+    } else if (v.facets > 0) {  // flat facets in place of the round wall
+        if (v.shape == VesselSpec::Shape::Cylinder) {
+            walls = box_walls({0, 0, -0.5 * v.height_m}, {0, 0, 0.5 * v.height_m});
+            walls.erase(walls.begin(), walls.begin() + 4);  // keep z_min, z_max
+        }
+        int k = 0;
+        for (const VesselSpec::Plane& p : v.facet_planes()) {
+            Wall facet;
+            facet.name = "vessel_facet_" + std::to_string(k++);
+            facet.point_m = p.point_m;
+            facet.normal = p.normal;
+            walls.push_back(facet);
+        }
     } else if (v.shape == VesselSpec::Shape::Cylinder) {
         Wall side;
         side.name = "vessel_side";
@@ -61,24 +149,13 @@ std::vector<Wall> vessel_walls(const VesselSpec& v) {
     return walls;
 }
 
-double vessel_area_m2(const VesselSpec& v) {
-    const Vec3& s = v.box_size_m;
-    switch (v.shape) {
-        case VesselSpec::Shape::Box: return 2.0 * (s.x * s.y + s.y * s.z + s.z * s.x);
-        case VesselSpec::Shape::Cylinder:
-            return std::numbers::pi * v.diameter_m * v.height_m + std::numbers::pi / 2.0 * v.diameter_m * v.diameter_m;
-        case VesselSpec::Shape::Sphere: return std::numbers::pi * v.diameter_m * v.diameter_m;
-    }
-    return 0.0;
-}
-
 /// Mean pressure of the balls on the vessel: Σ normal contact forces / vessel area.
 double vessel_pressure(const Simulation& sim, const VesselSpec& v) {
     const WallContacts& wc = sim.wall_contacts();
     double total = 0.0;
     for (std::size_t k = 0; k < wc.size(); ++k)
         if (wc.touching[k]) total += dot(wc.force[k], wc.normal[k]);
-    return total / vessel_area_m2(v);
+    return total / v.surface_area_m2();
 }
 
 /// Mean unbalanced force over mean contact force (0 when nothing touches and nothing moves).
@@ -128,7 +205,13 @@ std::uint64_t relax(Simulation& sim, double ratio, std::uint64_t max_steps) {
     return steps;
 }
 
-bool inside(const VesselSpec& v, const Vec3& x, double r) {
+/// Whether a ball lies wholly inside the vessel (planes: v.facet_planes()).
+bool inside(const VesselSpec& v, const std::vector<VesselSpec::Plane>& planes, const Vec3& x, double r) {
+    if (!planes.empty()) {
+        for (const VesselSpec::Plane& p : planes)
+            if (dot(x - p.point_m, p.normal) < r) return false;
+        return v.shape == VesselSpec::Shape::Sphere || std::abs(x.z) <= 0.5 * v.height_m - r;
+    }
     switch (v.shape) {
         case VesselSpec::Shape::Box:
             return std::abs(x.x) <= 0.5 * v.box_size_m.x - r && std::abs(x.y) <= 0.5 * v.box_size_m.y - r &&
@@ -157,6 +240,7 @@ std::vector<BallSpec> cloud(const GenesisSpec& s) {
     const auto n = static_cast<std::size_t>(std::llround((1.0 - s.cloud_porosity) * s.vessel.volume_m3() / mean_volume));
     Rng rng(s.seed);
     const Vec3 half = bounding_half(s.vessel);
+    const std::vector<VesselSpec::Plane> planes = s.vessel.facet_planes();
     std::vector<BallSpec> balls(n);
     for (std::size_t k = 0; k < n; ++k) {
         BallSpec& ball = balls[k];
@@ -165,7 +249,7 @@ std::vector<BallSpec> cloud(const GenesisSpec& s) {
         ball.density_kg_per_m3 = s.packing_density_kg_per_m3();
         do {
             ball.position_m = {rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y), rng.uniform(-half.z, half.z)};
-        } while (!inside(s.vessel, ball.position_m, ball.radius_m));
+        } while (!inside(s.vessel, planes, ball.position_m, ball.radius_m));
     }
     return balls;
 }

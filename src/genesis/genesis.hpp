@@ -20,8 +20,20 @@ struct VesselSpec {
     Vec3 box_size_m;          ///< box edges [m]
     double diameter_m = 0.0;  ///< cylinder or sphere diameter [m]
     double height_m = 0.0;    ///< cylinder height [m]
+    /// > 0: the round vessel made of flat facets, as PFC's material package makes its vessels (docs/genesis.md):
+    /// the cylinder's side a prism of `facets` sides, the sphere a polyhedron of `facets` segments round z and
+    /// facets/2 bands, with a vertex at each pole; every vertex on the round shape. 0: the exact round shape.
+    int facets = 0;
+    double facet_rotation_deg = 0.0;  ///< azimuth about z of the first vertex [deg]
 
+    /// A facet's plane: a point on it and the unit normal pointing into the vessel.
+    struct Plane {
+        Vec3 point_m, normal;
+    };
+    /// The facets' planes (empty for a round or box vessel); the cylinder's ends are not among them.
+    std::vector<Plane> facet_planes() const;
     double volume_m3() const;
+    double surface_area_m2() const;
     /// The smallest specimen dimension (the L of L/d) [m].
     double smallest_dimension_m() const;
 };

@@ -102,7 +102,11 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
     // Interior: a boundary layer of two median diameters excluded.
     const double layer = 2.0 * r.median_diameter_m;
     const Vec3 half = v.shape == VesselSpec::Shape::Box ? v.box_size_m * 0.5 : Vec3{0.5 * v.diameter_m, 0.5 * v.diameter_m, 0.5 * (v.shape == VesselSpec::Shape::Cylinder ? v.height_m : v.diameter_m)};
-    const double r_inner = (v.shape == VesselSpec::Shape::Box ? std::min(half.x, half.y) : 0.5 * v.diameter_m) - layer;
+    // A faceted vessel's interior is the round one inside its facets (radius: the facets' distance from the axis
+    // or the centre, the least of them).
+    double round_radius = 0.5 * v.diameter_m;
+    for (const VesselSpec::Plane& p : v.facet_planes()) round_radius = std::min(round_radius, -dot(p.point_m, p.normal));
+    const double r_inner = (v.shape == VesselSpec::Shape::Box ? std::min(half.x, half.y) : round_radius) - layer;
     const double z_inner = half.z - layer;
     auto interior = [&](const Vec3& x) {
         if (v.shape == VesselSpec::Shape::Box)

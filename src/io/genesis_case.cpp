@@ -30,6 +30,22 @@ VesselSpec read_vessel(TableReader& r) {
         v.shape = VesselSpec::Shape::Sphere;
         v.diameter_m = r.number("diameter_m", Range::positive());
     }
+    // Flat facets in place of the round wall (PFC's vessels are faceted; docs/genesis.md).
+    if (r.has("vessel_facets")) {
+        if (v.shape == VesselSpec::Shape::Box)
+            r.fail("vessel_facets", r.node("vessel_facets"), "applies to a cylinder or a sphere vessel only (a box is flat already)");
+        v.facets = static_cast<int>(r.integer("vessel_facets", 0, 720));
+        const bool sphere = v.shape == VesselSpec::Shape::Sphere;
+        if (v.facets != 0 && (v.facets < (sphere ? 4 : 3) || (sphere && v.facets % 2 != 0)))
+            r.fail("vessel_facets", r.node("vessel_facets"),
+                   sphere ? "must be 0 (a round sphere) or an even number of segments of at least 4"
+                          : "must be 0 (a round cylinder) or a number of sides of at least 3");
+    }
+    if (r.has("vessel_facet_rotation_deg")) {
+        if (v.facets == 0)
+            r.fail("vessel_facet_rotation_deg", r.node("vessel_facet_rotation_deg"), "needs vessel_facets > 0");
+        v.facet_rotation_deg = r.number("vessel_facet_rotation_deg", Range::closed(-360.0, 360.0));
+    }
     return v;
 }
 

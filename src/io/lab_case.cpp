@@ -33,6 +33,7 @@ LabCase parse_lab_case(const std::string& text, const std::string& path) {
     const bool ball_plane = s.kind == LabTestKind::BallPlane;
     s.speed_m_per_s = r.number_or("closing_speed_m_per_s", default_closing_speed(s.kind), {0.0, 100.0, true, false});
     s.stop_fraction = r.number_or("stop_fraction", default_stop_fraction(s.kind), {0.0, 1.0, true, true});
+    s.stop_min_peak_force_n = r.number_or("stop_min_peak_force_n", 0.0, Range::non_negative());
     s.max_travel_fraction = r.number_or("max_travel_fraction", 0.1, {0.0, 1.0, true, false});
     s.platen_friction = r.number_or("platen_friction", 0.0, Range::non_negative());
     s.platen_modulus_pa = r.number_or("platen_modulus_pa", 0.0, Range::positive());

@@ -25,6 +25,10 @@ std::string genesis_inputs_text(const GenesisSpec& s) {
     for (int k = 0; k < 3; ++k) put(t, "vessel.box", s.vessel.box_size_m[k]);
     put(t, "vessel.diameter", s.vessel.diameter_m);
     put(t, "vessel.height", s.vessel.height_m);
+    if (s.vessel.facets > 0) {  // (a round vessel's key stays as it was)
+        put(t, "vessel.facets", s.vessel.facets);
+        put(t, "vessel.facet_rotation", s.vessel.facet_rotation_deg);
+    }
     put(t, "d_min", s.ball_diameter_min_m);
     put(t, "d_max", s.ball_diameter_max_m);
     put(t, "bulk_density", s.bulk_density_kg_per_m3);

@@ -76,6 +76,10 @@ nlohmann::json report_json(const Specimen& s) {
     j["seed"] = r.seed;
     j["vessel"] = {{"shape", shape}, {"diameter_m", s.vessel.diameter_m}, {"height_m", s.vessel.height_m},
                    {"box_size_m", {s.vessel.box_size_m.x, s.vessel.box_size_m.y, s.vessel.box_size_m.z}}};
+    if (s.vessel.facets > 0) {
+        j["vessel"]["facets"] = s.vessel.facets;
+        j["vessel"]["facet_rotation_deg"] = s.vessel.facet_rotation_deg;
+    }
     j["median_diameter_m"] = r.median_diameter_m;
     j["coordination"] = r.coordination;
     j["bond_coordination"] = r.bond_coordination;
@@ -163,7 +167,12 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path, std::
     if (shape > 2) r.fail("its vessel shape is unknown");
     s.vessel.shape = static_cast<VesselSpec::Shape>(shape);
     s.vessel.box_size_m = r.vec3(); s.vessel.diameter_m = r.get<double>(); s.vessel.height_m = r.get<double>();
-    (void)r.string();  // the JSON copy of the report
+    // The JSON copy of the report; a faceted vessel's facets are kept there only.
+    if (const nlohmann::json report = nlohmann::json::parse(r.string(), nullptr, false);
+        report.is_object() && report.contains("vessel") && report["vessel"].contains("facets")) {
+        s.vessel.facets = report["vessel"].value("facets", 0);
+        s.vessel.facet_rotation_deg = report["vessel"].value("facet_rotation_deg", 0.0);
+    }
     GenesisReport& rep = s.report;
     for (double* v : {&rep.porosity, &rep.l_over_d, &rep.median_diameter_m, &rep.coordination, &rep.bond_coordination,
                       &rep.bonded_elements_per_ball, &rep.packing_pressure_pa, &rep.residual_pressure_pa, &rep.radius_scale,

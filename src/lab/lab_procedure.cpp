@@ -254,7 +254,7 @@ void LabTest::step(Simulation& sim) {
     check_physics(sim);
     if (done_) return;
     bool just_failed = false;
-    if (!rule_.fired() && rule_.update(force, tension_ + shear_ > 0)) {
+    if (!rule_.fired() && rule_.update(force, tension_ + shear_ > 0 && rule_.peak() >= spec_.stop_min_peak_force_n)) {
         drop_travel_m_ = travel;
         just_failed = spec_.kind == LabTestKind::BallPlane;
         if (just_failed) snapshot_ = "failure";  // the state just after failure (the cone core); the split checks start next sample

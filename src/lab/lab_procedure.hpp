@@ -35,6 +35,9 @@ struct LabTestSpec {
     LabTestKind kind = LabTestKind::BallPlane;
     double speed_m_per_s = 0.0;             ///< closing speed of the platens (UCS, Brazilian: half each side)
     double stop_fraction = 0.0;             ///< post-peak fraction (0.8 UCS and Brazilian, 0.3 ball–plane)
+    /// The drop counts only once the load has exceeded this [N] (0: from the first crack): a faceted sphere's
+    /// tip ball, crushed and pushed aside, drops the load to nothing long before the sphere fails.
+    double stop_min_peak_force_n = 0.0;
     double split_mass_fraction = 0.1;       ///< ball–plane: split once the 2nd largest fragment holds this share
     double split_travel_fraction = 2.0;     ///< ball–plane: at most this plate travel after the drop, × displacement at peak
     double max_travel_fraction = 0.1;       ///< stop when the closing displacement reaches this × the loaded size

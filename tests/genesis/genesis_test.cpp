@@ -183,6 +183,69 @@ TEST(Genesis, AGrainDensityPacksTheSameBallsAndGivesThemThatDensity) {
     EXPECT_GT(bulk.report.ball_density_kg_per_m3, 1.4 * 2650.0);  // porosity about 0.35–0.45 at this size
 }
 
+// The faceted vessels' geometry against closed forms: 4 segments and 2 bands make the octahedron of
+// vertices (±R, 0, 0), (0, ±R, 0), (0, 0, ±R), volume 4R³/3 and surface 4√3·R²; an N-sided prism has the
+// cross-section N/2·R²·sin(2π/N); many facets tend to the round shape.
+TEST(Genesis, FacetedVesselsHaveThePolyhedraVolumesAndInwardPlanes) {
+    const double r = 0.01;
+    VesselSpec v;
+    v.shape = VesselSpec::Shape::Sphere;
+    v.diameter_m = 2.0 * r;
+    v.facets = 4;
+    EXPECT_NEAR(v.volume_m3(), 4.0 / 3.0 * r * r * r, 1e-15 * r * r * r);
+    EXPECT_NEAR(v.surface_area_m2(), 4.0 * std::sqrt(3.0) * r * r, 1e-14 * r * r);
+    ASSERT_EQ(v.facet_planes().size(), 8u);
+    for (const VesselSpec::Plane& p : v.facet_planes()) {
+        // The centre lies inside every face, at the octahedron's inradius R/√3.
+        EXPECT_NEAR(dot(Vec3{} - p.point_m, p.normal), r / std::sqrt(3.0), 1e-15);
+        EXPECT_NEAR(norm(p.normal), 1.0, 1e-15);
+    }
+    v.facets = 400;  // the shortfall of an inscribed polyhedron falls as the square of the facets' angle
+    EXPECT_NEAR(v.volume_m3() / (4.0 / 3.0 * std::numbers::pi * r * r * r), 1.0, 2e-4);
+    EXPECT_NEAR(v.surface_area_m2() / (4.0 * std::numbers::pi * r * r), 1.0, 2e-4);
+    v.facets = 12;  // PFC's default: 12 segments, 6 bands, 72 faces
+    EXPECT_EQ(v.facet_planes().size(), 72u);
+
+    VesselSpec c;
+    c.shape = VesselSpec::Shape::Cylinder;
+    c.diameter_m = 2.0 * r;
+    c.height_m = 0.03;
+    c.facets = 12;
+    c.facet_rotation_deg = 15.0;
+    EXPECT_NEAR(c.volume_m3(), 3.0 * r * r * 0.03, 1e-17);  // 12/2·R²·sin 30°
+    const auto sides = c.facet_planes();
+    ASSERT_EQ(sides.size(), 12u);
+    // Rotated by half a side, a side faces +x (the last: vertices at 345° and 15°): the plane x = R·cos 15°.
+    EXPECT_NEAR(sides[11].normal.x, -1.0, 1e-15);
+    EXPECT_NEAR(sides[11].point_m.x, r * std::cos(15.0 * std::numbers::pi / 180.0), 1e-17);
+}
+
+// A faceted sphere's balls are packed inside its polyhedron, and the top of the specimen is the pole's vertex:
+// the highest ball lies within a ball diameter of the axis.
+TEST(Genesis, AFacetedSphereIsPackedInsideItsPolyhedron) {
+    set_thread_count(2);
+    GenesisSpec g = small(VesselSpec::Shape::Sphere);
+    g.vessel.diameter_m = 0.012;
+    g.vessel.facets = 6;  // 6 segments, 3 bands: coarse enough to see at this size
+    const Specimen s = run_genesis(g);
+    ASSERT_GT(s.balls.size(), 100u);
+    EXPECT_NEAR(1.0 - s.report.porosity, [&] {
+        double solid = 0.0;
+        for (const BallSpec& b : s.balls) solid += 4.0 / 3.0 * std::numbers::pi * std::pow(b.radius_m, 3);
+        return solid / g.vessel.volume_m3();
+    }(), 1e-9);
+    const auto planes = g.vessel.facet_planes();
+    double worst = 1.0, top = -1.0;
+    Vec3 highest;
+    for (const BallSpec& b : s.balls) {
+        for (const VesselSpec::Plane& p : planes) worst = std::min(worst, (dot(b.position_m - p.point_m, p.normal) - b.radius_m) / b.radius_m);
+        if (b.position_m.z + b.radius_m > top) top = b.position_m.z + b.radius_m, highest = b.position_m;
+    }
+    EXPECT_GT(worst, -0.05);  // inside every facet to the packing's overlaps (released: a few per cent)
+    EXPECT_LT(std::hypot(highest.x, highest.y), 1.6e-3);
+    EXPECT_EQ(s.vessel.facets, 6);
+}
+
 TEST(Genesis, ImportedPackingIsBondedWithTheSameRuleAndDensity) {
     // Four balls in a row along x, gaps 0, 0.1 mm and 0.3 mm: with g_i = 0.2 mm two joints form.
     GenesisSpec s = small(VesselSpec::Shape::Box);

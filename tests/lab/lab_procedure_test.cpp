@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "core/parallel.hpp"
@@ -167,6 +168,39 @@ TEST(LabTest, SmallBrazilianDiskCracksAlongTheLoadedDiameter) {
     EXPECT_GT(at_peak, 10);
     EXPECT_GT(share, 0.5);
     EXPECT_NEAR(sigma_t, 2 * peak / (std::numbers::pi * 0.012 * 0.007), 1e-6 * sigma_t);
+}
+
+// A faceted sphere's tip ball carries the whole load at first; crushed and pushed aside, it drops the load to
+// nothing, and the post-peak rule ends the test there. With stop_min_peak_force_n above that load the drop is
+// not taken for failure: the plate goes on into the sphere, here to the safety stop.
+TEST(LabTest, AFacetedSpheresTipCrushIsNotFailureBelowTheArmingForce) {
+    set_thread_count(2);
+    GenesisSpec g;
+    g.vessel.shape = VesselSpec::Shape::Sphere;
+    g.vessel.diameter_m = 0.012;
+    g.vessel.facets = 6;
+    g.flat_joint = test::paper_flat_joint();
+    const Specimen s = run_genesis(g);
+    const auto run = [&](double arm) {
+        Simulation sim = loaded(s);
+        LabTestSpec spec;
+        spec.kind = LabTestKind::BallPlane;
+        spec.speed_m_per_s = 0.2;
+        spec.max_travel_fraction = 0.03;
+        spec.stop_min_peak_force_n = arm;
+        LabTest test(spec, s.vessel);
+        run_to_end(sim, test);
+        double peak = 0;
+        for (const auto& [k, v] : test.results())
+            if (k == "peak_force_n") peak = v;
+        return std::make_tuple(peak, test.stop_reason(), test.sample()[2]);  // [2]: the plate's travel
+    };
+    const auto [tip, tip_reason, tip_travel] = run(0.0);
+    const auto [peak, armed_reason, armed_travel] = run(10.0 * tip);
+    EXPECT_EQ(tip_reason, "split_travel");  // the tip's drop, then twice its travel: still one piece
+    EXPECT_EQ(armed_reason, "max_travel");  // the load never reached ten times the tip's
+    EXPECT_LT(tip_travel, armed_travel);
+    EXPECT_GE(peak, tip);
 }
 
 }  // namespace
