@@ -107,7 +107,7 @@ void describe_specimen(const Simulation& sim, const VesselSpec& v, GenesisReport
     double round_radius = 0.5 * v.diameter_m;
     for (const VesselSpec::Plane& p : v.facet_planes()) round_radius = std::min(round_radius, -dot(p.point_m, p.normal));
     const double r_inner = (v.shape == VesselSpec::Shape::Box ? std::min(half.x, half.y) : round_radius) - layer;
-    const double z_inner = half.z - layer;
+    const double z_inner = v.shape == VesselSpec::Shape::Sphere ? r_inner : half.z - layer;
     auto interior = [&](const Vec3& x) {
         if (v.shape == VesselSpec::Shape::Box)
             return std::abs(x.x) <= half.x - layer && std::abs(x.y) <= half.y - layer && std::abs(x.z) <= z_inner;
