@@ -398,10 +398,15 @@ PaperSeedRun run_paper_seed(const std::filesystem::path& dir, std::uint64_t seed
                          o.seeds.size() > 1 ? (", seed " + std::to_string(seed)).c_str() : "");
         summaries[test] = run_lab(c, lo);
     }
-    // Plots by tools/plot_lab.py (matplotlib under /usr/bin/python3) when the source tree and it are there.
+    // Plots by tools/plot_lab.py (matplotlib under /usr/bin/python3) when the source tree and it are there. A
+    // sub-run kept from a published report (its summary and plots only, as docs/paper/ holds them) keeps its plots.
     std::vector<std::string> runs;
-    for (const char* test : kTests) runs.push_back((dir / test).string());
-    plots = plot_lab_runs(runs, o.progress);
+    bool kept_plots = true;
+    for (const char* test : kTests) {
+        if (fs::exists(dir / test / "history.csv")) runs.push_back((dir / test).string());
+        else kept_plots = kept_plots && fs::exists(dir / test / "plots" / "curve.png");
+    }
+    plots = kept_plots && (runs.empty() || plot_lab_runs(runs, o.progress));
     if (!plots && o.progress) std::fprintf(stderr, "crushlab paper: no plots (tools/plot_lab.py or matplotlib missing)\n");
     write_file_atomic((dir / "report.md").string(), paper_report(summaries, targets, o.quick, plots));
     return {"seed " + std::to_string(seed), "seed-" + std::to_string(seed) + "/", summaries};

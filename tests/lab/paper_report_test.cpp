@@ -2,6 +2,8 @@
 // from the paper taken on the mean, and every run's folder linked.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -102,6 +104,36 @@ TEST(PaperReport, SaysWhichModelRan) {
     EXPECT_NE(bonded.find("on a parallel-bonded gypsum"), std::string::npos) << bonded.substr(0, 400);
     EXPECT_NE(bonded.find("Material: parallel bonds"), std::string::npos);
     EXPECT_EQ(bonded.find("Table 3 (E* 8 GPa"), std::string::npos);
+}
+
+class PaperResume : public test::FolderTest {
+protected:
+    PaperResume() : FolderTest("crushlab_paper_resume_") {}
+};
+
+// A published report's folder (summaries and plots only, as docs/paper/ keeps them): --resume runs nothing,
+// writes the report from the kept summaries and links the kept plots.
+TEST_F(PaperResume, APublishedFolderKeepsItsRunsAndTheirPlots) {
+    namespace fs = std::filesystem;
+    const fs::path out = dir_ / "out";
+    const PaperSeedRun run = seed_run(1, 40e6, 2.0e6, 7000.0);
+    for (const char* name : {"ucs", "brazilian", "ball_plane"}) {
+        fs::create_directories(out / name / "plots");
+        nlohmann::json s = run.summaries[name];
+        s["status"] = "complete";
+        std::ofstream(out / name / "summary.json") << s.dump(2);
+        std::ofstream(out / name / "plots" / "curve.png") << "png";
+    }
+    const test::Result r = test::crushlab("paper --quick --resume --quiet --out " + out.string(), dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string report = test::slurp(out / "report.md");
+    EXPECT_EQ(row_cells(report, "## Table 4", "UCS").at(2), "40 MPa") << report;
+    EXPECT_NE(report.find("](ucs/plots/curve.png)"), std::string::npos) << report;
+    EXPECT_FALSE(fs::exists(out / "ucs" / "history.csv"));  // nothing ran
+    // Without a kept run's plots the report has none.
+    fs::remove(out / "brazilian" / "plots" / "curve.png");
+    ASSERT_EQ(test::crushlab("paper --quick --resume --quiet --out " + out.string(), dir_).status, 0);
+    EXPECT_EQ(test::slurp(out / "report.md").find("plots/curve.png"), std::string::npos);
 }
 
 }  // namespace
