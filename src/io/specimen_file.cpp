@@ -169,9 +169,13 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path, std::
     s.vessel.box_size_m = r.vec3(); s.vessel.diameter_m = r.get<double>(); s.vessel.height_m = r.get<double>();
     // The JSON copy of the report; a faceted vessel's facets are kept there only.
     if (const nlohmann::json report = nlohmann::json::parse(r.string(), nullptr, false);
-        report.is_object() && report.contains("vessel") && report["vessel"].contains("facets")) {
-        s.vessel.facets = report["vessel"].value("facets", 0);
-        s.vessel.facet_rotation_deg = report["vessel"].value("facet_rotation_deg", 0.0);
+        report.is_object() && report.contains("vessel") && report["vessel"].is_object()) {
+        const nlohmann::json& v = report["vessel"];
+        if (v.contains("facets") && v["facets"].is_number_integer() && v["facets"].get<std::int64_t>() >= 0 &&
+            v["facets"].get<std::int64_t>() <= 720)
+            s.vessel.facets = static_cast<int>(v["facets"].get<std::int64_t>());
+        if (v.contains("facet_rotation_deg") && v["facet_rotation_deg"].is_number())
+            s.vessel.facet_rotation_deg = v["facet_rotation_deg"].get<double>();
     }
     GenesisReport& rep = s.report;
     for (double* v : {&rep.porosity, &rep.l_over_d, &rep.median_diameter_m, &rep.coordination, &rep.bond_coordination,

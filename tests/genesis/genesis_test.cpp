@@ -244,6 +244,11 @@ TEST(Genesis, AFacetedSphereIsPackedInsideItsPolyhedron) {
     EXPECT_GT(worst, -0.05);  // inside every facet to the packing's overlaps (released: a few per cent)
     EXPECT_LT(std::hypot(highest.x, highest.y), 1.6e-3);
     EXPECT_EQ(s.vessel.facets, 6);
+    // The specimen file keeps the facets (in its report) and round-trips bit-exactly.
+    const std::string bytes = specimen_bytes(s);
+    const Specimen back = parse_specimen(bytes, "mem.clb");
+    EXPECT_EQ(back.vessel.facets, 6);
+    EXPECT_EQ(specimen_bytes(back), bytes);
 }
 
 TEST(Genesis, ImportedPackingIsBondedWithTheSameRuleAndDensity) {
