@@ -68,7 +68,7 @@ double default_closing_speed(LabTestKind kind) {
     switch (kind) {
         case LabTestKind::Ucs: return 0.1;
         case LabTestKind::Brazilian: return 0.025;
-        case LabTestKind::BallPlane: return 0.05;
+        case LabTestKind::BallPlane: return 0.01;
     }
     return 0.1;
 }

@@ -60,6 +60,10 @@ std::string paper_case_text(const std::string& test, bool quick, std::uint64_t s
         text = replace_line(text, "height_m", "0.01");
     } else {
         text = replace_line(text, "diameter_m", "0.02");
+        // On the 20 mm sphere the force imbalance sits at a floor of 4-9 % from 0.05 m/s down (the breaks' own
+        // waves) and halving passes at every speed: 0.05 m/s, a fifth of the full-size case's steps
+        // (docs/validation.md, "Ball-plane - 20 mm sphere").
+        text = replace_line(text, "closing_speed_m_per_s", "0.05");
     }
     return note + text;
 }
