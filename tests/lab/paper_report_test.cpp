@@ -106,6 +106,20 @@ TEST(PaperReport, SaysWhichModelRan) {
     EXPECT_EQ(bonded.find("Table 3 (E* 8 GPa"), std::string::npos);
 }
 
+// The full-size ball–plane case is the example's; the quick sphere keeps 0.05 m/s, the speed at which its
+// force imbalance reaches its floor (docs/validation.md), a fifth of the full-size case's steps.
+TEST(PaperCases, TheQuickSphereKeepsItsOwnSpeed) {
+    const std::string example = test::slurp(std::string(CRUSHLAB_SOURCE_DIR) + "/examples/gypsum/ball_plane.toml");
+    const auto line = [](const std::string& text) {
+        const auto at = text.find("\nclosing_speed_m_per_s = ");
+        return at == std::string::npos ? std::string() : text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+    };
+    ASSERT_FALSE(line(example).empty());
+    EXPECT_EQ(line(paper_case_text("ball_plane", false)), line(example));
+    EXPECT_EQ(line(paper_case_text("ball_plane", true)), "closing_speed_m_per_s = 0.05");
+    EXPECT_EQ(line(paper_case_text("ucs", true)), line(paper_case_text("ucs", false)));
+}
+
 class PaperResume : public test::FolderTest {
 protected:
     PaperResume() : FolderTest("crushlab_paper_resume_") {}
