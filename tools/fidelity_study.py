@@ -39,6 +39,9 @@ VARIANTS = {
     # the disk, at the Brazilian test's loading axis (x); rotated by half a facet, a flat faces the platens.
     "vessel_facets_12": {("genesis", "vessel_facets"): "12"},
     "vessel_facets_12_flat": {("genesis", "vessel_facets"): "12", ("genesis", "vessel_facet_rotation_deg"): "15.0"},
+    # Each specimen carved by ball centres from a box packing (PFC's range deletion) instead of packed in its
+    # own vessel: a rough surface cut through the packing in place of a vessel's wall layer.
+    "packing_block": {("genesis", "packing"): '"block"'},
 }
 # The quick sizes of `crushlab paper --quick` (src/session/paper.cpp).
 QUICK = {"ucs": {"diameter_m": "0.016", "height_m": "0.032"},

@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
+#include <string>
+#include <tuple>
 
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
@@ -233,14 +236,14 @@ Vec3 bounding_half(const VesselSpec& v) {
 }
 
 /// The seeded cloud: N balls at the cloud porosity, diameters uniform by number, overlaps allowed.
-std::vector<BallSpec> cloud(const GenesisSpec& s) {
+std::vector<BallSpec> cloud(const GenesisSpec& s, const VesselSpec& vessel) {
     const double a = s.ball_diameter_min_m, b = s.ball_diameter_max_m;
     const double mean_d3 = b > a ? (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a)) : a * a * a;
     const double mean_volume = std::numbers::pi / 6.0 * mean_d3;
-    const auto n = static_cast<std::size_t>(std::llround((1.0 - s.cloud_porosity) * s.vessel.volume_m3() / mean_volume));
+    const auto n = static_cast<std::size_t>(std::llround((1.0 - s.cloud_porosity) * vessel.volume_m3() / mean_volume));
     Rng rng(s.seed);
-    const Vec3 half = bounding_half(s.vessel);
-    const std::vector<VesselSpec::Plane> planes = s.vessel.facet_planes();
+    const Vec3 half = bounding_half(vessel);
+    const std::vector<VesselSpec::Plane> planes = vessel.facet_planes();
     std::vector<BallSpec> balls(n);
     for (std::size_t k = 0; k < n; ++k) {
         BallSpec& ball = balls[k];
@@ -249,7 +252,7 @@ std::vector<BallSpec> cloud(const GenesisSpec& s) {
         ball.density_kg_per_m3 = s.packing_density_kg_per_m3();
         do {
             ball.position_m = {rng.uniform(-half.x, half.x), rng.uniform(-half.y, half.y), rng.uniform(-half.z, half.z)};
-        } while (!inside(s.vessel, planes, ball.position_m, ball.radius_m));
+        } while (!inside(vessel, planes, ball.position_m, ball.radius_m));
     }
     return balls;
 }
@@ -275,7 +278,76 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
     return buf;
 }
 
+/// Steps 2–4 of docs/genesis.md in vessel v: the cloud, its packing and the radius scaling to the material
+/// pressure. Returns the packing pressure and the radius factor.
+std::pair<double, double> pack(Simulation& sim, const GenesisSpec& s, const VesselSpec& v,
+                               const std::function<void(const std::string&, const std::string&)>& say) {
+    std::vector<BallSpec> balls = cloud(s, v);
+    sort_spatially(balls);  // memory order follows space: the packing steps run much faster
+    for (const BallSpec& b : balls) sim.balls().add(b);
+    say("cloud", std::to_string(sim.balls().size()) + " balls at porosity " + fmt("%.3f", s.cloud_porosity));
+    for (const Wall& w : vessel_walls(v)) sim.add_wall(w);
+
+    // Packing: velocities zeroed every few steps until the largest overlap is a quarter diameter.
+    sim.run(1);  // builds the neighbour list the overlap measure reads
+    zero_velocities(sim);
+    std::uint64_t steps = 1;
+    double worst = max_relative_overlap(sim);
+    while (worst > 0.25 && steps < 400000) {
+        for (int k = 0; k < 10; ++k) {
+            sim.run(10);
+            zero_velocities(sim);
+        }
+        steps += 100;
+        worst = max_relative_overlap(sim);
+    }
+    say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
+    // A short relaxation only: the scaling below relaxes between its steps anyway.
+    steps = relax(sim, 1e-2, 3000);
+    say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
+                     static_cast<double>(steps), vessel_pressure(sim, v)));
+
+    // Radius scaling: one common factor, Newton steps on the mean overlap, until P = P_m within 1 %.
+    double scale = 1.0;
+    double pressure = vessel_pressure(sim, v);
+    for (int iteration = 0; iteration < 200; ++iteration) {
+        const bool close = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
+        if (close) {
+            // At the target: settle fully without scaling, then look again (settling lowers P a little).
+            if (unbalanced_ratio(sim) <= s.equilibrium_ratio) break;
+            relax(sim, s.equilibrium_ratio, 10000);
+            pressure = vessel_pressure(sim, v);
+            say("settle", fmt("pressure %.5g Pa, unbalanced ratio %.2e", pressure, unbalanced_ratio(sim)));
+            continue;
+        }
+        const auto [overlap, length] = mean_overlap(sim);
+        double factor = 1.0005;
+        if (pressure > 0.0 && overlap > 0.0) {
+            const double target = overlap * s.material_pressure_pa / pressure;
+            factor = 1.0 - (overlap - target) / length;
+        }
+        factor = std::clamp(factor, 0.97, 1.03);
+        scale *= factor;
+        BallStore& b = sim.balls();
+        for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
+        sim.invalidate_neighbours();
+        relax(sim, 1e-2, 5000);
+        pressure = vessel_pressure(sim, v);
+        say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
+                           s.material_pressure_pa));
+    }
+    return {pressure, scale};
+}
+
 }  // namespace
+
+VesselSpec packing_vessel(const GenesisSpec& s) {
+    if (!s.vessel.carved) return s.vessel;
+    VesselSpec box;
+    box.shape = VesselSpec::Shape::Box;
+    box.box_size_m = bounding_half(s.vessel) * 2.0 + Vec3{1.0, 1.0, 1.0} * (2.0 * kCarvingMarginDiameters * s.ball_diameter_max_m);
+    return box;
+}
 
 Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     const auto start = Clock::now();
@@ -300,63 +372,27 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
             sim.balls().add(b);
         }
         say("import", std::to_string(sim.balls().size()) + " balls");
+    } else if (!s.vessel.carved) {
+        std::tie(out_packing_pressure, out_scale) = pack(sim, s, s.vessel, say);
     } else {
-        std::vector<BallSpec> balls = cloud(s);
-        sort_spatially(balls);  // memory order follows space: the packing steps run much faster
-        for (const BallSpec& b : balls) sim.balls().add(b);
-        say("cloud", std::to_string(sim.balls().size()) + " balls at porosity " + fmt("%.3f", s.cloud_porosity));
-        for (const Wall& w : vessel_walls(s.vessel)) sim.add_wall(w);
-
-        // Packing: velocities zeroed every few steps until the largest overlap is a quarter diameter.
-        sim.run(1);  // builds the neighbour list the overlap measure reads
-        zero_velocities(sim);
-        std::uint64_t steps = 1;
-        double worst = max_relative_overlap(sim);
-        while (worst > 0.25 && steps < 400000) {
-            for (int k = 0; k < 10; ++k) {
-                sim.run(10);
-                zero_velocities(sim);
-            }
-            steps += 100;
-            worst = max_relative_overlap(sim);
+        // Packed in a box round the shape, then carved: the balls whose centres lie inside it, in the box's
+        // (spatial) order, numbered anew.
+        Simulation box(settings);
+        const VesselSpec v = packing_vessel(s);
+        std::tie(out_packing_pressure, out_scale) = pack(box, s, v, say);
+        const BallStore& from = box.balls();
+        const std::vector<VesselSpec::Plane> planes = s.vessel.facet_planes();
+        for (std::size_t i = 0; i < from.size(); ++i) {
+            if (!inside(s.vessel, planes, from.position[i], 0.0)) continue;
+            BallSpec b;
+            b.id = sim.balls().size() + 1;
+            b.position_m = from.position[i];
+            b.radius_m = from.radius[i];
+            b.density_kg_per_m3 = s.packing_density_kg_per_m3();
+            sim.balls().add(b);
         }
-        say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
-        // A short relaxation only: the scaling below relaxes between its steps anyway.
-        steps = relax(sim, 1e-2, 3000);
-        say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
-                         static_cast<double>(steps), vessel_pressure(sim, s.vessel)));
-
-        // Radius scaling: one common factor, Newton steps on the mean overlap, until P = P_m within 1 %.
-        double scale = 1.0;
-        double pressure = vessel_pressure(sim, s.vessel);
-        for (int iteration = 0; iteration < 200; ++iteration) {
-            const bool close = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
-            if (close) {
-                // At the target: settle fully without scaling, then look again (settling lowers P a little).
-                if (unbalanced_ratio(sim) <= s.equilibrium_ratio) break;
-                relax(sim, s.equilibrium_ratio, 10000);
-                pressure = vessel_pressure(sim, s.vessel);
-                say("settle", fmt("pressure %.5g Pa, unbalanced ratio %.2e", pressure, unbalanced_ratio(sim)));
-                continue;
-            }
-            const auto [overlap, length] = mean_overlap(sim);
-            double factor = 1.0005;
-            if (pressure > 0.0 && overlap > 0.0) {
-                const double target = overlap * s.material_pressure_pa / pressure;
-                factor = 1.0 - (overlap - target) / length;
-            }
-            factor = std::clamp(factor, 0.97, 1.03);
-            scale *= factor;
-            BallStore& b = sim.balls();
-            for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
-            sim.invalidate_neighbours();
-            relax(sim, 1e-2, 5000);
-            pressure = vessel_pressure(sim, s.vessel);
-            say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
-                               s.material_pressure_pa));
-        }
-        out_packing_pressure = pressure;
-        out_scale = scale;
+        say("carve", std::to_string(sim.balls().size()) + " of the box's " + std::to_string(from.size()) +
+                         " balls have their centres inside the shape");
     }
 
     // Bonding: every pair with gap ≤ g_i gets a stress-free flat joint (the global layout: a run turns it)
@@ -366,7 +402,7 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     const std::size_t joints = sim.install_bonds(s.material());
     say("bonding", std::to_string(joints) + (s.model == BondedModel::FlatJoint ? " flat joints" : " parallel bonds"));
     double residual = 0.0;
-    if (!imported) {
+    if (!imported && !s.vessel.carved) {
         sim.make_wall_contacts_stress_free();  // the vessel's push vanishes with the packing's (our choice)
         relax(sim, s.equilibrium_ratio, 20000);
         residual = vessel_pressure(sim, s.vessel);

@@ -26,6 +26,9 @@ struct VesselSpec {
     int facets = 0;
     static constexpr int kMaxFacets = 720;  ///< the most facets a case or a specimen file may give
     double facet_rotation_deg = 0.0;  ///< azimuth about z of the first vertex [deg]
+    /// true: the shape is carved from a box packing, keeping the balls whose centres lie inside it (PFC's range
+    /// test by centroid), instead of packed in a vessel of its own shape (docs/genesis.md, `packing = "block"`).
+    bool carved = false;
 
     /// A facet's plane: a point on it and the unit normal pointing into the vessel.
     struct Plane {
@@ -115,6 +118,12 @@ std::size_t specimen_bond_count(const Specimen& s);
 
 /// Progress: stage name and a line of detail.
 using GenesisProgress = std::function<void(const std::string& stage, const std::string& detail)>;
+
+/// The box a carved specimen is packed in (docs/genesis.md): the shape's bounding box widened on every side by
+/// kCarvingMarginDiameters of the largest balls, so that the carved surface lies beyond the box walls' layering.
+/// For a shape packed in its own vessel, that vessel.
+constexpr double kCarvingMarginDiameters = 4.0;
+VesselSpec packing_vessel(const GenesisSpec& spec);
 
 /// Builds the specimen. Deterministic for a given spec (and seed), for any thread count.
 Specimen run_genesis(const GenesisSpec& spec, const GenesisProgress& progress = {});

@@ -108,11 +108,13 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
     s.ball_diameter_max_m = r.number("ball_diameter_max_m", Range::positive());
     if (s.ball_diameter_max_m < s.ball_diameter_min_m)
         r.fail("ball_diameter_max_m", r.node("ball_diameter_max_m"), "must be >= ball_diameter_min_m");
+    // Packed in a vessel of the shape's own (the default) or in a box round it and carved (docs/genesis.md).
+    s.vessel.carved = r.string_or("packing", "vessel", {"vessel", "block"}) == "block";
     if (s.vessel.smallest_dimension_m() < 4.0 * s.ball_diameter_max_m)
         r.fail("vessel", r.node("vessel"), "is smaller than four of the largest balls across: enlarge it or use smaller balls");
     // Refuse a specimen this machine cannot hold, before any work: genesis needs about kGenesisBytesPerBall.
     {
-        const double balls = estimated_ball_count(s.vessel, s.ball_diameter_min_m, s.ball_diameter_max_m);
+        const double balls = estimated_ball_count(packing_vessel(s), s.ball_diameter_min_m, s.ball_diameter_max_m);
         const double need = balls * kGenesisBytesPerBall, have = static_cast<double>(available_memory_bytes());
         if (have > 0.0 && need > have) {
             char what[240];
@@ -145,6 +147,8 @@ GenesisSpec read_genesis_tables(TableReader& top, const std::string& path, std::
         std::filesystem::path p(import);
         if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
         import_path = p.string();
+        if (s.vessel.carved)
+            r.fail("packing", r.node("packing"), "applies to a packed specimen: an imported ball list is bonded as it is (leave out packing or import_file)");
     }
     r.finish();
     BondedMaterial material = read_bonded_material(top, path);

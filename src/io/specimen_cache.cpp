@@ -29,6 +29,7 @@ std::string genesis_inputs_text(const GenesisSpec& s) {
         put(t, "vessel.facets", s.vessel.facets);
         put(t, "vessel.facet_rotation", s.vessel.facet_rotation_deg);
     }
+    if (s.vessel.carved) put(t, "vessel.carved", 1.0);  // (a vessel-packed key stays as it was)
     put(t, "d_min", s.ball_diameter_min_m);
     put(t, "d_max", s.ball_diameter_max_m);
     put(t, "bulk_density", s.bulk_density_kg_per_m3);

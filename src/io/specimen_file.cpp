@@ -80,6 +80,7 @@ nlohmann::json report_json(const Specimen& s) {
         j["vessel"]["facets"] = s.vessel.facets;
         j["vessel"]["facet_rotation_deg"] = s.vessel.facet_rotation_deg;
     }
+    if (s.vessel.carved) j["vessel"]["packing"] = "block";
     j["median_diameter_m"] = r.median_diameter_m;
     j["coordination"] = r.coordination;
     j["bond_coordination"] = r.bond_coordination;
@@ -177,6 +178,7 @@ Specimen parse_specimen(const std::string& bytes, const std::string& path, std::
         }
         if (v.contains("facet_rotation_deg") && v["facet_rotation_deg"].is_number())
             s.vessel.facet_rotation_deg = v["facet_rotation_deg"].get<double>();
+        s.vessel.carved = v.contains("packing") && v["packing"] == "block";
     }
     GenesisReport& rep = s.report;
     for (double* v : {&rep.porosity, &rep.l_over_d, &rep.median_diameter_m, &rep.coordination, &rep.bond_coordination,

@@ -251,6 +251,43 @@ TEST(Genesis, AFacetedSphereIsPackedInsideItsPolyhedron) {
     EXPECT_EQ(specimen_bytes(back), bytes);
 }
 
+TEST(Genesis, ACarvedSphereKeepsTheBallsOfItsBoxWhoseCentresLieInside) {
+    // packing = "block": the box round an 8 mm sphere widened on every side by four of the largest balls'
+    // diameters (8 + 2·4·1.6 = 20.8 mm edges) is packed as a box specimen of those edges is, and the balls
+    // whose centres lie within 4 mm of its centre are kept, in the box's order, and bonded.
+    set_thread_count(2);
+    GenesisSpec carved = small(VesselSpec::Shape::Sphere);
+    carved.vessel.diameter_m = 0.008;
+    carved.vessel.carved = true;
+    GenesisSpec block = small(VesselSpec::Shape::Box);
+    block.vessel.box_size_m = Vec3{1.0, 1.0, 1.0} * (0.008 + 2.0 * 4.0 * 1.6e-3);
+    const Specimen c = run_genesis(carved), b = run_genesis(block);
+    std::vector<BallSpec> expected;
+    for (const BallSpec& ball : b.balls)
+        if (norm(ball.position_m) <= 0.004) expected.push_back(ball);
+    ASSERT_GT(expected.size(), 100u);
+    ASSERT_EQ(c.balls.size(), expected.size());
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+        EXPECT_EQ(c.balls[k].id, k + 1);
+        EXPECT_EQ(c.balls[k].position_m.x, expected[k].position_m.x);
+        EXPECT_EQ(c.balls[k].position_m.y, expected[k].position_m.y);
+        EXPECT_EQ(c.balls[k].position_m.z, expected[k].position_m.z);
+        EXPECT_EQ(c.balls[k].radius_m, expected[k].radius_m);
+    }
+    // The box's packing pressure, the sphere's porosity and density (ρ_bulk · V_sphere / ΣV_balls).
+    EXPECT_EQ(c.report.packing_pressure_pa, b.report.packing_pressure_pa);
+    double solid = 0.0;
+    for (const BallSpec& ball : expected) solid += 4.0 / 3.0 * std::numbers::pi * std::pow(ball.radius_m, 3);
+    const double volume = std::numbers::pi / 6.0 * 0.008 * 0.008 * 0.008;
+    EXPECT_NEAR(c.report.porosity, 1.0 - solid / volume, 1e-12);
+    EXPECT_NEAR(c.report.ball_density_kg_per_m3, 2650.0 * volume / solid, 1e-9 * c.report.ball_density_kg_per_m3);
+    // The specimen file keeps the packing (in its report) and round-trips bit-exactly.
+    const std::string bytes = specimen_bytes(c);
+    const Specimen back = parse_specimen(bytes, "mem.clb");
+    EXPECT_TRUE(back.vessel.carved);
+    EXPECT_EQ(specimen_bytes(back), bytes);
+}
+
 TEST(Genesis, ImportedPackingIsBondedWithTheSameRuleAndDensity) {
     // Four balls in a row along x, gaps 0, 0.1 mm and 0.3 mm: with g_i = 0.2 mm two joints form.
     GenesisSpec s = small(VesselSpec::Shape::Box);
