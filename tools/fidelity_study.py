@@ -41,8 +41,14 @@ VARIANTS = {
     "vessel_facets_12_flat": {("genesis", "vessel_facets"): "12", ("genesis", "vessel_facet_rotation_deg"): "15.0"},
     # Each specimen carved by ball centres from a box packing (PFC's range deletion) instead of packed in its
     # own vessel: a rough surface cut through the packing in place of a vessel's wall layer.
-    "packing_block": {("genesis", "packing"): '"block"'},
+    # The load counts as past its peak only above 300 N: the few balls a carve leaves loosely held at the poles
+    # are pushed aside under 0.2 kN first, a drop that is not the sphere's failure (both sizes peak above 1 kN).
+    "packing_block": {("genesis", "packing"): '"block"', ("test", "stop_min_peak_force_n"): "300.0"},
 }
+# Variants that apply to some tests only (the others' cells stay empty). PFC's material package packs its
+# compression and diametral-compression specimens in vessels of their own shapes, and a carved specimen's
+# rough ends make a platen test of its surface (docs/validation.md): the sphere alone is carved.
+VARIANT_TESTS = {"packing_block": ["ball_plane"]}
 # The quick sizes of `crushlab paper --quick` (src/session/paper.cpp).
 QUICK = {"ucs": {"diameter_m": "0.016", "height_m": "0.032"},
          "brazilian": {"diameter_m": "0.02", "height_m": "0.01"},
@@ -126,7 +132,8 @@ def main():
     a = ap.parse_args()
     out = a.out or os.path.join(root, "runs", "fidelity_" + a.size)
     os.makedirs(os.path.join(out, "cases"), exist_ok=True)
-    jobs = [(name, test, seed) for name in a.variants for seed in a.seeds for test in a.tests]
+    jobs = [(name, test, seed) for name in a.variants for seed in a.seeds for test in a.tests
+            if test in VARIANT_TESTS.get(name, a.tests)]
     rows = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
         futures = {pool.submit(run_one, a.exe, out, name, test, a.size, seed, VARIANTS[name], a.threads): (name, test, seed)
