@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <numbers>
 #include <string>
 #include <tuple>
@@ -280,8 +279,7 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
 
 /// Steps 2–4 of docs/genesis.md in vessel v: the cloud, its packing and the radius scaling to the material
 /// pressure. Returns the packing pressure and the radius factor.
-std::pair<double, double> pack(Simulation& sim, const GenesisSpec& s, const VesselSpec& v,
-                               const std::function<void(const std::string&, const std::string&)>& say) {
+std::pair<double, double> pack(Simulation& sim, const GenesisSpec& s, const VesselSpec& v, const GenesisProgress& say) {
     std::vector<BallSpec> balls = cloud(s, v);
     sort_spatially(balls);  // memory order follows space: the packing steps run much faster
     for (const BallSpec& b : balls) sim.balls().add(b);
@@ -361,16 +359,18 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     settings.skin_m = 0.1 * s.ball_diameter_min_m;
     Simulation sim(settings);
     const bool imported = !s.imported.empty();
+    // A listed ball (imported, or kept by the carve), numbered in the order given.
+    auto add_listed = [&](const Vec3& position, double radius) {
+        BallSpec b;
+        b.id = sim.balls().size() + 1;
+        b.position_m = position;
+        b.radius_m = radius;
+        b.density_kg_per_m3 = s.packing_density_kg_per_m3();
+        sim.balls().add(b);
+    };
     double out_packing_pressure = 0.0, out_scale = 1.0;
     if (imported) {
-        for (std::size_t k = 0; k < s.imported.size(); ++k) {
-            BallSpec b;
-            b.id = k + 1;
-            b.position_m = {s.imported[k][0], s.imported[k][1], s.imported[k][2]};
-            b.radius_m = s.imported[k][3];
-            b.density_kg_per_m3 = s.packing_density_kg_per_m3();
-            sim.balls().add(b);
-        }
+        for (const auto& row : s.imported) add_listed({row[0], row[1], row[2]}, row[3]);
         say("import", std::to_string(sim.balls().size()) + " balls");
     } else if (!s.vessel.carved) {
         std::tie(out_packing_pressure, out_scale) = pack(sim, s, s.vessel, say);
@@ -378,19 +378,11 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
         // Packed in a box round the shape, then carved: the balls whose centres lie inside it, in the box's
         // (spatial) order, numbered anew.
         Simulation box(settings);
-        const VesselSpec v = packing_vessel(s);
-        std::tie(out_packing_pressure, out_scale) = pack(box, s, v, say);
+        std::tie(out_packing_pressure, out_scale) = pack(box, s, packing_vessel(s), say);
         const BallStore& from = box.balls();
         const std::vector<VesselSpec::Plane> planes = s.vessel.facet_planes();
-        for (std::size_t i = 0; i < from.size(); ++i) {
-            if (!inside(s.vessel, planes, from.position[i], 0.0)) continue;
-            BallSpec b;
-            b.id = sim.balls().size() + 1;
-            b.position_m = from.position[i];
-            b.radius_m = from.radius[i];
-            b.density_kg_per_m3 = s.packing_density_kg_per_m3();
-            sim.balls().add(b);
-        }
+        for (std::size_t i = 0; i < from.size(); ++i)
+            if (inside(s.vessel, planes, from.position[i], 0.0)) add_listed(from.position[i], from.radius[i]);
         say("carve", std::to_string(sim.balls().size()) + " of the box's " + std::to_string(from.size()) +
                          " balls have their centres inside the shape");
     }
