@@ -288,9 +288,12 @@ def intact_bonds(run, s):
     if not panels:
         return False
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.5), dpi=110, squeeze=False)
+    # Both panels span the sphere's own radius: a ball flung off after the split would otherwise stretch the
+    # final panel's axis (balls beyond it are left out of the rings).
+    radius_mm = 500.0 * s.get("specimen", {}).get("diameter_m", 0.0)
     for ax, (snap, r, depth, whole) in zip(axes.flat, panels):
         half = 0.5 * depth.max()
-        edges_r = np.arange(0.0, r.max() + 1.0, 1.0)
+        edges_r = np.arange(0.0, (radius_mm if radius_mm > 0.0 else r.max()) + 1.0, 1.0)
         edges_d = np.arange(0.0, half + 1.0, 1.0)
         total, _, _ = np.histogram2d(depth, r, bins=(edges_d, edges_r), weights=whole)
         count, _, _ = np.histogram2d(depth, r, bins=(edges_d, edges_r))
