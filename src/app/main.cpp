@@ -160,6 +160,10 @@ int main(int argc, char** argv) {
                       "Time a window of this lab-test case's run (its walls, breakage and deletions) instead of a packing")
         ->check(CLI::ExistingFile);
     bench->add_option("--warmup-steps", bench_options.warmup_steps, "--lab: the run's steps before the timed window (untimed)");
+    bench->add_option("--from-run", bench_options.from_run,
+                      "--lab: start from the checkpoint of this run directory of the same case (a `crushlab run` "
+                      "interrupted or still running); --warmup-steps then count from there")
+        ->check(CLI::ExistingDirectory);
     bench->add_option("--cache", bench_options.cache_dir, "--lab: specimen cache folder");
     bench->add_option("--kernel-isa", bench_options.kernel_isa,
                       "Instruction set of the intact-joint kernel (default: the widest this CPU has)")
@@ -314,6 +318,8 @@ int main(int argc, char** argv) {
                 throw InputError("", 0, "", "--lab, --specimen and --packing: give one of them");
             if (bench_options.warmup_steps > 0 && bench_options.lab_case.empty())
                 throw InputError("", 0, "", "--warmup-steps needs --lab (only a lab window has warm-up steps)");
+            if (!bench_options.from_run.empty() && bench_options.lab_case.empty())
+                throw InputError("", 0, "", "--from-run needs --lab and the case file that run ran");
             if (bench_options.specimen.empty() && bench_options.packing.empty() && bench_options.lab_case.empty())
                 std::fprintf(stderr, "crushlab bench: building a packing of %zu balls (not timed)...\n", bench_options.balls);
             std::cout << run_bench(bench_options).dump(2) << std::endl;

@@ -190,9 +190,13 @@ nlohmann::json run_lab_bench(const BenchOptions& o) {
     const auto setup_start = Clock::now();
     LabRig rig(c, o.cache_dir, false);
     Simulation& sim = rig.sim;
+    // A window of a long run (a full-size one after its peak) starts from that run's checkpoint, which holds
+    // the state an uninterrupted warm-up would reach, to the bit.
+    if (!o.from_run.empty()) restore_lab_checkpoint(c, o.from_run, rig);
     for (std::uint64_t s = 0; s < o.warmup_steps && !rig.test.done(); ++s) rig.test.step(sim);
     const double setup_s = std::chrono::duration<double>(Clock::now() - setup_start).count();
     const double peak_before = rig.test.peak_force_n();
+    const std::uint64_t start_step = sim.step_count();
     const RunProfile before = engine_totals(sim);
     std::uint64_t joint_steps = 0, steps = 0;
     std::uint64_t active = 0;
@@ -219,6 +223,8 @@ nlohmann::json run_lab_bench(const BenchOptions& o) {
     j["balls"] = sim.balls().size();
     j["joints"] = sim.joints().size();
     j["warmup_steps"] = o.warmup_steps;
+    if (!o.from_run.empty()) j["from_run"] = o.from_run;
+    j["start_step"] = start_step;
     j["steps"] = steps;
     j["threads"] = thread_count();
     j["wall_s"] = wall_s;

@@ -22,12 +22,14 @@ struct BenchOptions {
     std::string write_packing;     ///< not empty: the balls as built (before any enlargement) go to this "x y z r" file
     std::string lab_case;          ///< not empty: a lab-test case; its run's steps warmup_steps+1 … +steps are timed
     std::uint64_t warmup_steps = 0;  ///< lab: the run's steps before the window (untimed)
+    std::string from_run;          ///< lab: start from the checkpoint of this run directory of the same case
     std::string cache_dir;         ///< lab: specimen cache override ("" = default)
 };
 
 /// Builds the packing or reads the specimen (untimed), steps it (timed) and returns the measurements. With
-/// a lab case: composes its run as `crushlab run` does, runs the warm-up steps, then times a window of the
-/// test with its walls, breakage and deletions (the stage table, cracks and deletions in the window).
+/// a lab case: composes its run as `crushlab run` does (from a run's checkpoint with from_run), runs the
+/// warm-up steps, then times a window of the test with its walls, breakage and deletions (the stage table,
+/// cracks and deletions in the window).
 nlohmann::json run_bench(const BenchOptions& options);
 
 }  // namespace crushlab

@@ -39,7 +39,7 @@ BinaryReader open_checkpoint(const std::string& bytes, const std::string& path, 
                              const std::string& kind, const std::string& case_path) {
     std::uint32_t version = 0;
     BinaryReader r = open_sealed(bytes, kMagic, kOldestVersion, kVersion, path, "is not a valid checkpoint", version);
-    if (r.get<std::uint64_t>() != text_hash) r.fail("it was written for another text of " + case_path + " (give --force to start again)");
+    if (r.get<std::uint64_t>() != text_hash) r.fail("it was written for another text of " + case_path);
     const std::string k = r.string();
     if (k != kind) r.fail("it is the checkpoint of a " + k + " case, not of a " + kind + " case");
     return r;
@@ -76,7 +76,7 @@ void prepare_fresh_run(const std::string& out_dir, ExistingRun existing) {
 }
 
 void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const std::string& kind, const std::string& case_path,
-                     const std::function<void(BinaryReader&)>& read) {
+                     const std::function<void(BinaryReader&)>& read, CheckpointUse use) {
     const std::string path = (std::filesystem::path(out_dir) / kCheckpointFile).string();
     try {
         const std::string bytes = read_file(path);  // the reader views these bytes
@@ -84,6 +84,9 @@ void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const 
         read(r);
         if (!r.done()) r.fail("it has data after its last section");
     } catch (const std::exception& e) {
+        if (use == CheckpointUse::BenchWindow)
+            throw InputError(path, 0, "--from-run", std::string("cannot start the window from this checkpoint: ") + e.what() +
+                                                        " (a checkpoint of `crushlab run` of the same case file is needed)");
         throw InputError(path, 0, "", std::string("cannot resume: ") + e.what() + "; give --force to start the run again");
     }
 }

@@ -36,10 +36,14 @@ RunStart check_run_directory(const std::string& out_dir, ExistingRun existing, b
 /// Readies the directory of a run that starts from the beginning (an incomplete one is emptied).
 void prepare_fresh_run(const std::string& out_dir, ExistingRun existing);
 
+/// What a checkpoint is read for, which its refusal names: resuming its run (the fault, then "give --force to
+/// start the run again") or starting a benchmark window from it (`crushlab bench --from-run`).
+enum class CheckpointUse { Resume, BenchWindow };
+
 /// Opens out_dir's checkpoint and hands its reader to read (which must consume it all); any fault becomes
-/// an InputError naming the checkpoint and saying to give --force.
+/// an InputError naming the checkpoint and saying what was refused for the use.
 void read_checkpoint(const std::string& out_dir, std::uint64_t text_hash, const std::string& kind, const std::string& case_path,
-                     const std::function<void(BinaryReader&)>& read);
+                     const std::function<void(BinaryReader&)>& read, CheckpointUse use = CheckpointUse::Resume);
 
 /// A VTK series' entries (time, file) in a checkpoint: a count, then the entries. Reading validates the
 /// count against what the checkpoint holds (a damaged one is an InputError, exit 2).

@@ -121,6 +121,38 @@ LabRig::LabRig(const LabCase& c, const std::string& cache_dir, bool progress)
     test.setup(sim);
 }
 
+namespace {
+
+/// A lab run's checkpoint payload besides the engine and the test (which go into the rig), in the order
+/// run_lab's `payload` writes it.
+struct LabCheckpoint {
+    RunStreams::Positions streams_at;
+    double earlier_s = 0.0;
+    std::string snapshots;
+    std::vector<std::pair<double, std::string>> series;
+    RunProfile profile_before, profile_at_peak;
+};
+
+LabCheckpoint read_lab_checkpoint(BinaryReader& r, LabRig& rig) {
+    LabCheckpoint k;
+    k.streams_at = RunStreams::load(r);
+    k.earlier_s = r.get<double>();
+    k.snapshots = r.string();
+    k.series = get_series(r);
+    rig.sim.load_state(r);
+    rig.test.load_state(r);
+    k.profile_before = r.get<RunProfile>();
+    k.profile_at_peak = r.get<RunProfile>();
+    return k;
+}
+
+}  // namespace
+
+void restore_lab_checkpoint(const LabCase& c, const std::string& run_dir, LabRig& rig) {
+    read_checkpoint(run_dir, c.text_hash, "lab", c.path, [&](BinaryReader& r) { read_lab_checkpoint(r, rig); },
+                    CheckpointUse::BenchWindow);
+}
+
 nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     namespace fs = std::filesystem;
     // Refuse an occupied directory before any work; on --resume, continue from its checkpoint. One process
@@ -148,15 +180,13 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     // the load last rose to a new peak (the split between the phases before and after the peak).
     RunProfile profile_before, profile_at_peak;
     session.open([&](BinaryReader& r) {
-        streams_at = RunStreams::load(r);
-        const double earlier_s = r.get<double>();
-        snapshots = nlohmann::json::parse(r.string());
-        series = get_series(r);
-        sim.load_state(r);
-        test.load_state(r);
-        profile_before = r.get<RunProfile>();
-        profile_at_peak = r.get<RunProfile>();
-        return earlier_s;
+        LabCheckpoint k = read_lab_checkpoint(r, rig);
+        streams_at = k.streams_at;
+        snapshots = nlohmann::json::parse(k.snapshots);
+        series = std::move(k.series);
+        profile_before = k.profile_before;
+        profile_at_peak = k.profile_at_peak;
+        return k.earlier_s;
     }, {"vtk", "snapshots"});
     if (resuming && o.progress)
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),

@@ -44,6 +44,11 @@ struct LabRig {
     LabTest test;
 };
 
+/// Sets rig's engine and test to the state of the checkpoint that `crushlab run` of the same case wrote in
+/// run_dir (the run's own streams and snapshots in it are read past). InputError (key --from-run) if there
+/// is none, it is damaged, or it belongs to another case text.
+void restore_lab_checkpoint(const LabCase& c, const std::string& run_dir, LabRig& rig);
+
 /// The specimen a lab case asks for (loaded, or built and cached), with where it came from.
 Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progress, std::string& source);
 

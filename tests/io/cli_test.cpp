@@ -347,6 +347,37 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
     EXPECT_EQ(peak(slurp(out / "summary.json")), peak(summary));
 }
 
+TEST_F(Cli, ALabWindowFromARunsCheckpointStepsAsAWarmUpToItsStepWould) {
+    // The 8 mm sphere killed after a checkpoint (every 300 steps): a 200-step window from that checkpoint
+    // and one of a fresh run warmed up to the same step break the same joints, delete the same ones and
+    // carry the same peak, because the checkpoint holds the warm-up's state to the bit.
+    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n"
+                                        "[output]\ncheckpoint_every_steps = 300\n" + kGenesis);
+    const std::string cache = " --cache " + (dir_ / "cache").string();
+    EXPECT_EQ(stop_after_checkpoint("run " + c.string() + cache + " --out ", "K", "KILL"), 137);
+    const std::string bench = "bench --lab " + c.string() + cache + " --steps 200 --threads 1";
+    const Result from = crushlab(bench + " --from-run " + (dir_ / "K").string(), dir_);
+    ASSERT_EQ(from.status, 0) << from.err;
+    const nlohmann::json a = nlohmann::json::parse(from.out);
+    const std::uint64_t start = a["start_step"].get<std::uint64_t>();
+    EXPECT_GT(start, 0u);
+    EXPECT_EQ(start % 300, 0u);  // where a checkpoint was written
+    const Result warm = crushlab(bench + " --warmup-steps " + std::to_string(start), dir_);
+    ASSERT_EQ(warm.status, 0) << warm.err;
+    const nlohmann::json b = nlohmann::json::parse(warm.out);
+    EXPECT_EQ(b["start_step"], a["start_step"]);
+    EXPECT_EQ(b["peak_force_n"], a["peak_force_n"]);
+    for (const char* key : {"cracks", "deletions", "joint_steps", "neighbour_rebuilds"}) EXPECT_EQ(b["window"][key], a["window"][key]) << key;
+    EXPECT_GT(a["window"]["cracks"].get<std::uint64_t>(), 0u) << "a window with breaks";
+    // Refusals (exit 2): no --lab; a directory without a checkpoint, named with the option.
+    EXPECT_EQ(crushlab("bench --from-run " + (dir_ / "K").string(), dir_).status, 2);
+    fs::create_directories(dir_ / "empty");
+    const Result none = crushlab(bench + " --from-run " + (dir_ / "empty").string(), dir_);
+    EXPECT_EQ(none.status, 2);
+    EXPECT_NE(none.err.find("--from-run"), std::string::npos) << none.err;
+    EXPECT_NE(none.err.find("checkpoint.clc"), std::string::npos) << none.err;
+}
+
 TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
     // The 8 mm sphere with a checkpoint every 300 steps: one run straight through; one killed (SIGKILL)
     // after its first checkpoint and resumed on another thread count; one stopped by SIGINT (exit 130, an
