@@ -348,14 +348,14 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
 }
 
 TEST_F(Cli, ALabWindowFromARunsCheckpointStepsAsAWarmUpToItsStepWould) {
-    // The 8 mm sphere killed after a checkpoint (every 300 steps): a 200-step window from that checkpoint
+    // The 8 mm sphere killed after a checkpoint (every 300 steps): a 1,500-step window from that checkpoint
     // and one of a fresh run warmed up to the same step break the same joints, delete the same ones and
     // carry the same peak, because the checkpoint holds the warm-up's state to the bit.
     const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n"
                                         "[output]\ncheckpoint_every_steps = 300\n" + kGenesis);
     const std::string cache = " --cache " + (dir_ / "cache").string();
     EXPECT_EQ(stop_after_checkpoint("run " + c.string() + cache + " --out ", "K", "KILL"), 137);
-    const std::string bench = "bench --lab " + c.string() + cache + " --steps 200 --threads 1";
+    const std::string bench = "bench --lab " + c.string() + cache + " --steps 1500 --threads 1";  // over the first breaks (step 944)
     const Result from = crushlab(bench + " --from-run " + (dir_ / "K").string(), dir_);
     ASSERT_EQ(from.status, 0) << from.err;
     const nlohmann::json a = nlohmann::json::parse(from.out);
