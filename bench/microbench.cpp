@@ -37,7 +37,14 @@ void BM_StreamTriad(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * n * 3 * sizeof(double)));
     state.counters["threads"] = threads;
 }
-BENCHMARK(BM_StreamTriad)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+// Thread counts 1, 2, 4, ... up to this machine's cores, and the core count itself (bench/scaling.sh).
+void triad_thread_counts(benchmark::internal::Benchmark* b) {
+    const int cores = omp_get_num_procs();
+    b->Arg(1);
+    for (int t = 2; t < cores; t *= 2) b->Arg(t);
+    b->Arg(std::max(cores, 2));
+}
+BENCHMARK(BM_StreamTriad)->Apply(triad_thread_counts)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 // The paper's gypsum bonded on a dense random packing of 8,000 balls (g_i = 0.2 mm, about 4.5 joints
 // per ball), nothing breaking, under random velocities and spins.

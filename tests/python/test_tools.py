@@ -90,3 +90,45 @@ def test_plate_contacts_counts_the_balls_each_plate_touches_and_the_force_they_c
     assert row[5].strip() == "%.0f N" % carried
     assert row[6].strip() == "1.00 mm" and row[7].strip() == "0.050 / 0.000 mm"
     assert row[8].strip() == "0.000 mm (0 %)"
+
+
+SCALING_TABLE = os.path.join(SOURCE, "tools", "scaling_table.py")
+
+
+def scaling_run(start, threads, wall_s, run_dir="", balls=35112, steps=2000):
+    """A `crushlab bench --lab` report of a window of `steps` steps at `start` that took wall_s seconds, half of
+    it in the joint kernels and a fifth in the gather, as bench/scaling.sh tags it."""
+    return {"case": "examples/gypsum/ball_plane.toml", "kernel_isa": "v4", "balls": balls, "threads": threads,
+            "steps": steps, "start_step": start, "from_run_dir": run_dir, "wall_s": wall_s,
+            "ball_steps_per_second": balls * steps / wall_s,
+            "peak_force_n": {"before_window": 100.0, "after_window": 120.0},
+            "window": {"wall_s": wall_s, "joints_per_step": 163300.0, "cracks": 7, "deletions": 2,
+                       "seconds": {"joints": 0.5 * wall_s, "gather": 0.2 * wall_s}}}
+
+
+def test_scaling_table_gives_each_windows_speed_up_over_one_thread_beside_the_triads(tmp_path):
+    runs = [scaling_run(0, 1, 40.0), scaling_run(0, 2, 25.0), scaling_run(0, 4, 16.0),
+            scaling_run(500000, 1, 80.0, "runs/post"), scaling_run(500000, 2, 64.0, "runs/post")]
+    with open(tmp_path / "runs.jsonl", "w") as f:
+        f.write("".join(json.dumps(r) + "\n" for r in runs))
+    triad = {"benchmarks": [{"name": "BM_StreamTriad/1/min_time:1.000/real_time", "bytes_per_second": 20e9},
+                            {"name": "BM_StreamTriad/2/min_time:1.000/real_time", "bytes_per_second": 30e9},
+                            {"name": "BM_BondedStepIntactKernel/1/real_time", "joint_steps_per_second": 1e7}]}
+    with open(tmp_path / "triad.json", "w") as f:
+        json.dump(triad, f)
+    r = subprocess.run([sys.executable, SCALING_TABLE, str(tmp_path / "runs.jsonl"), str(tmp_path / "triad.json"),
+                        str(tmp_path / "out")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "out.md").read_text()
+    assert md == r.stdout
+    rows = [line for line in md.splitlines() if line.startswith("| ") and line[2].isdigit()]
+    # From the beginning: 40 s on 1 thread, 25 s on 2 (1.60 x, 80 %), 16 s on 4 (2.50 x, 62 %); the triad's
+    # 30/20 GB/s beside 2 threads and nothing beside 4. After the peak: 80 s and 64 s (1.25 x, 62 %).
+    assert rows[1] == "| 2 | 25.00 s | 2.81e+06 | 1.60 × | 80% | 50% | 20% | 30.0 GB/s | 1.50 × |"
+    assert rows[2].startswith("| 4 | 16.00 s | 4.39e+06 | 2.50 × | 62% |") and rows[2].endswith("| — | — |")
+    assert rows[4].startswith("| 2 | 64.00 s | 1.1e+06 | 1.25 × | 62% |")
+    assert "**Window at step 500,000** (from the checkpoint of `runs/post`" in md
+    saved = json.load(open(tmp_path / "out.json"))
+    assert len(saved["runs"]) == 5 and saved["triad_bytes_per_second"] == {"1": 20e9, "2": 30e9}
+    r = subprocess.run([sys.executable, SCALING_TABLE], capture_output=True, text=True)
+    assert r.returncode != 0 and "Usage" in r.stderr
