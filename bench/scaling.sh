@@ -11,9 +11,9 @@
 # cores (nproc). Writes PREFIX.json (every bench JSON, tagged) and PREFIX.md (a table per window: ball-steps/s,
 # the speed-up over 1 thread, the parallel efficiency, the stages' shares and the triad's bandwidth and
 # speed-up); PREFIX defaults to bench/results/<date>-threads.
-# A checkpoint to start from: run the case (`crushlab run CASE --out DIR`; checkpoint_every_steps in [output]
-# sets how often) and copy DIR away while it runs past the step wanted; `crushlab bench --lab --from-run DIR`
-# starts from its checkpoint to the bit (docs/manual.md).
+# A checkpoint to start from: `crushlab run CASE --out DIR --stop-at-step N` stops with one at step N, and a copy
+# of DIR resumed with a later --stop-at-step gives another; `crushlab bench --lab --from-run DIR` starts from it
+# to the bit (docs/manual.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case_file=examples/gypsum/ball_plane.toml

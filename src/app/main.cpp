@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
     CLI::Option* force_option = run->add_flag("--force", force, "Replace the run directory if it exists");
     run->add_flag("--resume", resume, "Continue the run directory (a complete run is left as it is)")->excludes(force_option);
     run->add_option("--cache", cache_dir, "Specimen cache folder (default $CRUSHLAB_CACHE or ~/.cache/crushlab)");
+    run->add_option("--stop-at-step", run_options.stop_at_step,
+                    "Checkpoint and stop once this step is done (exit 0); --resume continues, bit for bit")
+        ->check(CLI::PositiveNumber);
 
     PaperOptions paper_options;
     bool paper_force = false, paper_resume = false;
@@ -252,6 +255,7 @@ int main(int argc, char** argv) {
                     o.progress = !quiet;
                     o.cache_dir = cache_dir;
                     o.existing = policy(force, resume);
+                    o.stop_at_step = run_options.stop_at_step;
                     run_lab(parse_lab_case(text, case_path), o);
                 } else {
                     run_options.progress = !quiet;
@@ -259,6 +263,11 @@ int main(int argc, char** argv) {
                     run_case(parse_case(text, case_path), run_options);
                 }
             } catch (const RunInterrupted& e) {
+                if (e.signal == 0) {  // --stop-at-step
+                    std::fprintf(stderr, "\ncrushlab: %s (--stop-at-step); checkpoint written. Continue with:\n"
+                                         "  crushlab run %s --out %s --resume\n", e.what(), case_path.c_str(), run_options.out_dir.c_str());
+                    return 0;
+                }
                 std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
                              e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), run_options.out_dir.c_str());
                 return 128 + e.signal;

@@ -115,7 +115,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
 
     // Refuse an occupied directory before any work; on --resume, continue from its checkpoint.
     RunSession session({o.out_dir, o.existing, true, "run", c.text_hash, c.path, c.output.checkpoint_every_s,
-                        c.output.checkpoint_every_steps, {{"case", c.path}}});
+                        c.output.checkpoint_every_steps, {{"case", c.path}}, o.stop_at_step});
     if (session.complete()) return;
     const bool resuming = session.resuming();
     RunStreams::Positions streams_at;
@@ -171,6 +171,8 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         snapshot();
         streams.sample(history.sample(sim));
     }
+    if (o.stop_at_step != 0 && sim.step_count() >= o.stop_at_step)  // resumed at or past it: stop at once
+        session.between_steps(sim.step_count(), sim.time_s(), payload);
     while (!done()) {
         sim.step();
         streams.log_cracks(sim, current_load);

@@ -1,5 +1,6 @@
 #pragma once
 /// \file `crushlab run`: steps a case to its stop criterion and writes the run directory.
+#include <cstdint>
 #include <string>
 
 #include "io/case_file.hpp"
@@ -12,6 +13,7 @@ struct RunOptions {
     int threads = 0;         ///< 0: all cores
     bool progress = true;    ///< progress lines on stderr
     ExistingRun existing = ExistingRun::Refuse;  ///< what to do with an occupied run directory
+    std::uint64_t stop_at_step = 0;  ///< checkpoint and stop after this step, resumable (0: run to the end)
 };
 
 /// Runs the case. Writes summary.json, history.csv, vtk/balls_*.vtu and vtk/balls.pvd in out_dir and

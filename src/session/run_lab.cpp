@@ -158,7 +158,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     // Refuse an occupied directory before any work; on --resume, continue from its checkpoint. One process
     // at a time: a second on the same directory waits (a calibration resumed while an old run finishes).
     RunSession session({o.out_dir, o.existing, o.progress, "lab", c.text_hash, c.path, c.checkpoint_every_s,
-                        c.checkpoint_every_steps, {{"case", c.path}, {"test", lab_test_name(c.test.kind)}}});
+                        c.checkpoint_every_steps, {{"case", c.path}, {"test", lab_test_name(c.test.kind)}},
+                        o.stop_at_step});
     const fs::path& dir = session.dir();
     if (session.complete()) return nlohmann::json::parse(read_file((dir / "summary.json").string()));
     const bool resuming = session.resuming();
@@ -326,6 +327,8 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     const std::uint64_t balls = sim.balls().size();
     double peak_seen = test.peak_force_n();
+    if (o.stop_at_step != 0 && sim.step_count() >= o.stop_at_step)  // resumed at or past it: stop at once
+        session.between_steps(sim.step_count(), sim.time_s(), payload);
     try {
         while (!test.done()) {
             const auto t0 = ProfileClock::now();

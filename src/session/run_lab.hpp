@@ -21,6 +21,7 @@ struct LabRunOptions {
     bool progress = true;
     std::string cache_dir;               ///< specimen cache override ("" = default)
     ExistingRun existing = ExistingRun::Refuse;
+    std::uint64_t stop_at_step = 0;      ///< checkpoint and stop after this step, resumable (0: run to the end)
 };
 
 /// Runs the case; returns the summary (also written to out_dir/summary.json). With ExistingRun::Resume

@@ -50,6 +50,11 @@ double RunSession::between_steps(std::uint64_t step, double time_s, const Payloa
         write_status("interrupted", sig == SIGINT ? "SIGINT" : "SIGTERM", step, time_s);
         throw RunInterrupted(sig, step);
     }
+    if (spec_.stop_at_step != 0 && step >= spec_.stop_at_step) {
+        write_checkpoint(payload);
+        write_status("stopped", "--stop-at-step " + std::to_string(spec_.stop_at_step), step, time_s);
+        throw RunInterrupted(0, step);
+    }
     if (!schedule_.due(step)) return 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     write_checkpoint(payload);

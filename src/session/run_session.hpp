@@ -20,10 +20,12 @@
 namespace crushlab {
 
 /// Thrown between steps after a SIGINT or SIGTERM, once the checkpoint and an "interrupted" summary.json
-/// are written; the command line turns it into exit status 128 + signal.
+/// are written; the command line turns it into exit status 128 + signal. Signal 0: the run reached the
+/// step it was asked to stop at (SessionSpec::stop_at_step; a "stopped" summary), exit status 0.
 struct RunInterrupted : std::runtime_error {
     RunInterrupted(int sig, std::uint64_t at_step)
-        : std::runtime_error("interrupted at step " + std::to_string(at_step)), signal(sig), step(at_step) {}
+        : std::runtime_error((sig == 0 ? "stopped at step " : "interrupted at step ") + std::to_string(at_step)),
+          signal(sig), step(at_step) {}
     int signal;
     std::uint64_t step;
 };
@@ -46,6 +48,8 @@ struct SessionSpec {
     std::uint64_t checkpoint_every_steps = 0;   ///< step cadence (0: none)
     /// Fields every status summary carries besides status, reason, step, time and wall time, e.g. {"case", …}.
     std::vector<std::pair<std::string, std::string>> identity;
+    /// Checkpoint and stop once this step is done, as an interruption would (0: never; `run --stop-at-step`).
+    std::uint64_t stop_at_step = 0;
 };
 
 class RunSession {
@@ -72,7 +76,8 @@ public:
 
     using Payload = std::function<void(BinaryWriter&)>;
     /// Between two steps: after a SIGINT or SIGTERM writes the checkpoint (payload) and an "interrupted"
-    /// summary and throws RunInterrupted; writes the checkpoint when the schedule says so. Returns the seconds
+    /// summary and throws RunInterrupted; at the spec's stop_at_step likewise, with a "stopped" summary and
+    /// signal 0; writes the checkpoint when the schedule says so. Returns the seconds
     /// spent writing a checkpoint (0 when none was written).
     double between_steps(std::uint64_t step, double time_s, const Payload& payload);
     /// summary.json with a status ("interrupted", "failed") and its reason, the identity, step and times.

@@ -348,20 +348,19 @@ TEST_F(Cli, BallPlaneCaseBuildsCachesAndGuardsItsRunDirectory) {
 }
 
 TEST_F(Cli, ALabWindowFromARunsCheckpointStepsAsAWarmUpToItsStepWould) {
-    // The 8 mm sphere killed after a checkpoint (every 300 steps): a 1,500-step window from that checkpoint
+    // The 8 mm sphere stopped at step 600 (`run --stop-at-step`): a 1,500-step window from that checkpoint
     // and one of a fresh run warmed up to the same step break the same joints, delete the same ones and
     // carry the same peak, because the checkpoint holds the warm-up's state to the bit.
-    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n"
-                                        "[output]\ncheckpoint_every_steps = 300\n" + kGenesis);
+    const fs::path c = write("bp.toml", "[test]\nkind = \"ball_plane\"\nclosing_speed_m_per_s = 0.2\n" + std::string(kGenesis));
     const std::string cache = " --cache " + (dir_ / "cache").string();
-    EXPECT_EQ(stop_after_checkpoint("run " + c.string() + cache + " --out ", "K", "KILL"), 137);
+    const Result stopped = crushlab("run " + c.string() + cache + " --out " + (dir_ / "K").string() + " --stop-at-step 600 --threads 1", dir_);
+    ASSERT_EQ(stopped.status, 0) << stopped.err;
     const std::string bench = "bench --lab " + c.string() + cache + " --steps 1500 --threads 1";  // over the first breaks (step 944)
     const Result from = crushlab(bench + " --from-run " + (dir_ / "K").string(), dir_);
     ASSERT_EQ(from.status, 0) << from.err;
     const nlohmann::json a = nlohmann::json::parse(from.out);
     const std::uint64_t start = a["start_step"].get<std::uint64_t>();
-    EXPECT_GT(start, 0u);
-    EXPECT_EQ(start % 300, 0u);  // where a checkpoint was written
+    EXPECT_EQ(start, 600u);
     const Result warm = crushlab(bench + " --warmup-steps " + std::to_string(start), dir_);
     ASSERT_EQ(warm.status, 0) << warm.err;
     const nlohmann::json b = nlohmann::json::parse(warm.out);
@@ -409,6 +408,25 @@ TEST_F(Cli, KilledOrInterruptedRunsResumeBitForBit) {
             EXPECT_TRUE(slurp(dir_ / run / file) == want) << run << "/" << file << " differs";
         }
     EXPECT_NE(slurp(dir_ / "I" / "summary.json").find("\"status\": \"complete\""), std::string::npos);
+    // Stopped at step 700 (--stop-at-step: exit 0, a "stopped" summary at that step, its checkpoint), asked
+    // again to stop at 500 (it is past it: it stops at once, where it was), then resumed to the end: the same
+    // files as the straight run.
+    const Result stopped = crushlab(common + (dir_ / "S").string() + " --threads 1 --stop-at-step 700", dir_);
+    ASSERT_EQ(stopped.status, 0) << stopped.err;
+    EXPECT_NE(stopped.err.find("stopped at step 700"), std::string::npos) << stopped.err;
+    EXPECT_NE(stopped.err.find("--resume"), std::string::npos) << stopped.err;
+    const auto stop_summary = nlohmann::json::parse(slurp(dir_ / "S" / "summary.json"));
+    EXPECT_EQ(stop_summary["status"], "stopped");
+    EXPECT_EQ(stop_summary["step"], 700);
+    EXPECT_TRUE(fs::exists(dir_ / "S" / "checkpoint.clc"));
+    const Result past = crushlab(common + (dir_ / "S").string() + " --threads 2 --resume --stop-at-step 500", dir_);
+    ASSERT_EQ(past.status, 0) << past.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "S" / "summary.json"))["step"], 700);
+    const Result finished = crushlab(common + (dir_ / "S").string() + " --threads 2 --resume", dir_);
+    ASSERT_EQ(finished.status, 0) << finished.err;
+    for (const char* file : {"history.csv", "cracks.csv", "fragments.csv", "vtk/balls_final.vtu"})
+        EXPECT_TRUE(slurp(dir_ / "S" / file) == slurp(dir_ / "A" / file)) << "S/" << file << " differs";
+    EXPECT_EQ(crushlab(common + (dir_ / "T").string() + " --stop-at-step 0", dir_).status, 2);
     // The time profile covers the whole run, across the kill: its counts are the straight run's, its phases
     // add up to the run, and every active joint is counted once a step.
     const auto a = nlohmann::json::parse(slurp(dir_ / "A" / "summary.json"));
