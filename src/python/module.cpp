@@ -91,23 +91,31 @@ std::string with_values(const Case& c, const py::dict& values) {
     return os.str();
 }
 
-/// Runs a plain or lab-test case into out as `crushlab run` does; returns summary.json as a dict.
+/// Runs a plain or lab-test case into out as `crushlab run` does; returns summary.json as a dict (a
+/// "stopped" one at stop_at_step, as `--stop-at-step`).
 py::object run(const py::object& case_like, const std::string& out, int threads, bool progress, const std::string& existing,
-               const std::string& cache) {
+               const std::string& cache, std::uint64_t stop_at_step) {
     const std::shared_ptr<Case> c = as_case(case_like);
     const ExistingRun policy = existing_policy(existing);
     checked_threads(threads);
     std::string summary;
     {
         py::gil_scoped_release release;
-        if (c->lab) {
-            LabRunOptions o;
-            o.out_dir = out, o.threads = threads, o.progress = progress, o.cache_dir = cache, o.existing = policy;
-            summary = run_lab(*c->lab, o).dump();
-        } else {
-            RunOptions o;
-            o.out_dir = out, o.threads = threads, o.progress = progress, o.existing = policy;
-            run_case(*c->plain, o);
+        try {
+            if (c->lab) {
+                LabRunOptions o;
+                o.out_dir = out, o.threads = threads, o.progress = progress, o.cache_dir = cache, o.existing = policy;
+                o.stop_at_step = stop_at_step;
+                summary = run_lab(*c->lab, o).dump();
+            } else {
+                RunOptions o;
+                o.out_dir = out, o.threads = threads, o.progress = progress, o.existing = policy;
+                o.stop_at_step = stop_at_step;
+                run_case(*c->plain, o);
+                summary = read_file((std::filesystem::path(out) / "summary.json").string());
+            }
+        } catch (const RunInterrupted& e) {
+            if (e.signal != 0) throw;  // a signal: KeyboardInterrupt
             summary = read_file((std::filesystem::path(out) / "summary.json").string());
         }
     }
@@ -190,9 +198,10 @@ PYBIND11_MODULE(_crushlab, m) {
           }, py::arg("test"), py::arg("quick") = false, py::arg("seed") = 0,
           "The paper's case of a test (\"ucs\", \"brazilian\", \"ball_plane\"), as `crushlab paper` runs it.");
     m.def("run_case", &run, py::arg("case"), py::arg("out"), py::arg("threads") = 0, py::arg("progress") = false,
-          py::arg("existing") = "refuse", py::arg("cache") = "",
+          py::arg("existing") = "refuse", py::arg("cache") = "", py::arg("stop_at_step") = 0,
           "Runs a case (Case or path) to its end as `crushlab run` does, writing the same run directory; "
-          "returns summary.json as a dict.");
+          "returns summary.json as a dict. stop_at_step > 0: stops once that step is done, with a checkpoint "
+          "and a \"stopped\" summary (`--stop-at-step`); existing=\"resume\" continues it.");
 
     py::class_<PySpecimen, std::shared_ptr<PySpecimen>>(m, "Specimen", "A bonded specimen (genesis or a .clb file).")
         .def_readonly("source", &PySpecimen::source, "Where it came from.")

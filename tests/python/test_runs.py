@@ -39,6 +39,13 @@ def test_run_case_writes_the_command_lines_run_directory(tmp_path, settle_cli):
     except crushlab.CaseError:
         pass
     assert crushlab.run_case(SETTLE, out, existing="replace")["steps"] == 3000
+    # Stopped at step 1,234 (a "stopped" summary and a checkpoint), then resumed to the end: the command
+    # line's files.
+    stopped = crushlab.run_case(SETTLE, out, threads=2, existing="replace", stop_at_step=1234)
+    assert stopped["status"] == "stopped" and stopped["step"] == 1234
+    assert os.path.exists(os.path.join(out, "checkpoint.clc"))
+    assert without_clock(crushlab.run_case(SETTLE, out, threads=1, existing="resume")) == without_clock(cli_summary)
+    same_files(out, cli_out, ["history.csv", "vtk/balls_000003.vtu"])
 
 
 def test_the_ball_plane_test_returns_its_summary_and_history_as_arrays(tmp_path, ball_plane_cli, cache):
