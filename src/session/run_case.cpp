@@ -171,8 +171,7 @@ void run_case(const CaseConfig& c, const RunOptions& o) {
         snapshot();
         streams.sample(history.sample(sim));
     }
-    if (o.stop_at_step != 0 && sim.step_count() >= o.stop_at_step)  // resumed at or past it: stop at once
-        session.between_steps(sim.step_count(), sim.time_s(), payload);
+    session.stop_if_reached(sim.step_count(), sim.time_s(), payload);  // resumed at or past it: at once
     while (!done()) {
         sim.step();
         streams.log_cracks(sim, current_load);

@@ -327,8 +327,7 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     }
     const std::uint64_t balls = sim.balls().size();
     double peak_seen = test.peak_force_n();
-    if (o.stop_at_step != 0 && sim.step_count() >= o.stop_at_step)  // resumed at or past it: stop at once
-        session.between_steps(sim.step_count(), sim.time_s(), payload);
+    session.stop_if_reached(sim.step_count(), sim.time_s(), payload);  // resumed at or past it: at once
     try {
         while (!test.done()) {
             const auto t0 = ProfileClock::now();

@@ -50,15 +50,18 @@ double RunSession::between_steps(std::uint64_t step, double time_s, const Payloa
         write_status("interrupted", sig == SIGINT ? "SIGINT" : "SIGTERM", step, time_s);
         throw RunInterrupted(sig, step);
     }
-    if (spec_.stop_at_step != 0 && step >= spec_.stop_at_step) {
-        write_checkpoint(payload);
-        write_status("stopped", "--stop-at-step " + std::to_string(spec_.stop_at_step), step, time_s);
-        throw RunInterrupted(0, step);
-    }
+    stop_if_reached(step, time_s, payload);
     if (!schedule_.due(step)) return 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     write_checkpoint(payload);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void RunSession::stop_if_reached(std::uint64_t step, double time_s, const Payload& payload) {
+    if (spec_.stop_at_step == 0 || step < spec_.stop_at_step) return;
+    write_checkpoint(payload);
+    write_status("stopped", "--stop-at-step " + std::to_string(spec_.stop_at_step), step, time_s);
+    throw RunInterrupted(0, step);
 }
 
 void RunSession::write_status(const std::string& status, const std::string& reason, std::uint64_t step, double time_s) {

@@ -80,6 +80,9 @@ public:
     /// signal 0; writes the checkpoint when the schedule says so. Returns the seconds
     /// spent writing a checkpoint (0 when none was written).
     double between_steps(std::uint64_t step, double time_s, const Payload& payload);
+    /// At or past the spec's stop_at_step: writes the checkpoint and a "stopped" summary and throws
+    /// RunInterrupted with signal 0 (between_steps calls it; a resumed run, before its first step).
+    void stop_if_reached(std::uint64_t step, double time_s, const Payload& payload);
     /// summary.json with a status ("interrupted", "failed") and its reason, the identity, step and times.
     void write_status(const std::string& status, const std::string& reason, std::uint64_t step, double time_s);
     /// The run is complete: summary.json written atomically, the checkpoint removed.
