@@ -18,6 +18,7 @@ add_executable(crushlab_tests
   engine/determinism_test.cpp
   engine/intact_kernel_test.cpp
   engine/linear_kernel_test.cpp
+  engine/parked_pairs_test.cpp
   genesis/genesis_test.cpp
   genesis/bonded_model_test.cpp
   engine/prescribed_motion_test.cpp

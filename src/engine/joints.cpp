@@ -62,7 +62,7 @@ std::size_t Simulation::install_flat_joints(const FlatJointParams& p) {
     joint_counts_.slit = n - bonded - gapped;
     joint_counts_.bonded_elements = bonded * static_cast<std::size_t>(joints_.elements_per_joint);
     joint_delete_.assign(n, 0);
-    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size());
+    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size(), joints_.active.data());
     neighbours_valid_ = false;
     if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;
     return n;
@@ -82,7 +82,7 @@ void Simulation::adopt_flat_joints(JointTable joints, const FlatJointParams& p) 
         joint_counts_.bonded_elements += joints_.bonded_elements[k];
     }
     joint_delete_.assign(n, 0);
-    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size());
+    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size(), joints_.active.data());
     neighbours_valid_ = false;
     if (settings_.fixed_time_step_s <= 0.0) dt_ = 0.0;
 }
@@ -266,8 +266,8 @@ void Simulation::compute_joint_forces(double dt) {
         joint_counts_.breakage_energy_j += ev.energy_j;
     }
     // Deletions (serial, in joint order): the pair falls back to the linear model from the next step. It
-    // joins the contact table at once, out of touch (the neighbour list stays as it is: the pair is now
-    // on it; its linear stiffness enters the time step once the pair touches, as any contact's does).
+    // is parked out of the contact table until it could touch (parked_pairs_; the neighbour list stays as
+    // it is; its linear stiffness enters the time step once the pair touches, as any contact's does).
     std::vector<BallPair> freed;
     const std::uint8_t* flags = joint_delete_.data();  // 0 or 1: the next 1 found by memchr (most steps none)
     for (std::size_t k = 0; k < m; ++k) {
@@ -288,9 +288,18 @@ void Simulation::compute_joint_forces(double dt) {
         ++joint_counts_.deleted;
         freed.emplace_back(joints_.ball1[k], joints_.ball2[k]);
     }
-    if (!freed.empty() && neighbours_valid_) {
+    if (!freed.empty() && neighbours_valid_ && settings_.reference_freed_pairs) {
         const std::vector<std::uint32_t> added = contacts_.insert(freed, balls_.id);
         adjacency_.insert(contacts_, added, balls_.size());
+    } else if (!freed.empty() && neighbours_valid_) {
+        // Parked until they could touch (parked_pairs_): both lists are in (id1, id2) order.
+        const auto& ids = balls_.id;
+        std::vector<BallPair> merged(parked_pairs_.size() + freed.size());
+        std::merge(parked_pairs_.begin(), parked_pairs_.end(), freed.begin(), freed.end(), merged.begin(),
+                   [&](const BallPair& x, const BallPair& y) {
+                       return std::make_pair(ids[x.first], ids[x.second]) < std::make_pair(ids[y.first], ids[y.second]);
+                   });
+        parked_pairs_ = std::move(merged);
     }
     times_.joint_events += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 }

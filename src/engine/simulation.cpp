@@ -83,6 +83,7 @@ double Simulation::skin() const {
 
 void Simulation::step() {
     update_neighbours_if_needed();
+    if (!parked_pairs_.empty()) admit_parked_pairs();
     const auto t0 = Clock::now();
     const double dt = time_step_s();
     times_.time_step += seconds_since(t0);
@@ -126,10 +127,15 @@ void Simulation::update_neighbours_if_needed() {
     if (rebuild) {
         const double s = skin();
         built_skin_ = s;
+        parked_pairs_.clear();  // the search finds those within the skin, with a new pair's state as parked
         contacts_.rebuild(drop_joined_pairs(find_ball_pairs(balls_, s)), balls_.id);
         wall_contacts_.rebuild(find_wall_pairs(balls_, walls_, s), balls_.id);
         adjacency_.build(contacts_, balls_.size());
         wall_adjacency_.build(wall_contacts_, balls_.size());
+        // The joints deleted since the last rebuild leave their balls' lists: their slots hold zeros, which
+        // change no sum of the gather or the time step (a deleted joint is skipped there), so only reads go.
+        if (joint_counts_.deleted > 0)
+            joint_adjacency_.build(joints_.ball1, joints_.ball2, balls_.size(), joints_.active.data());
         reference_positions_ = balls_.position;
         wall_reference_points_.resize(walls_.size());
         for (std::size_t w = 0; w < walls_.size(); ++w) wall_reference_points_[w] = walls_[w].point_m;
@@ -140,10 +146,32 @@ void Simulation::update_neighbours_if_needed() {
     times_.neighbours += seconds_since(t0);
 }
 
+void Simulation::admit_parked_pairs() {
+    const auto t0 = Clock::now();
+    std::vector<BallPair> admitted;
+    std::size_t kept = 0;
+    for (const BallPair& pair : parked_pairs_) {
+        const double reach = balls_.radius[pair.first] + balls_.radius[pair.second];
+        // Touching is overlap > 0; the margin leaves no rounding of that test to chance.
+        if (norm(balls_.position[pair.second] - balls_.position[pair.first]) < reach * (1.0 + 1e-9))
+            admitted.push_back(pair);
+        else
+            parked_pairs_[kept++] = pair;
+    }
+    parked_pairs_.resize(kept);
+    if (!admitted.empty()) {
+        admitted_pairs_ += admitted.size();
+        const std::vector<std::uint32_t> added = contacts_.insert(admitted, balls_.id);
+        adjacency_.insert(contacts_, added, balls_.size());
+    }
+    times_.joint_events += seconds_since(t0);
+}
+
 double Simulation::time_step_s() {
     if (settings_.fixed_time_step_s > 0.0) return settings_.fixed_time_step_s;
     if (dt_ == 0.0 || step_ - last_dt_step_ >= static_cast<std::uint64_t>(settings_.time_step_interval)) {
         if (!neighbours_valid_) update_neighbours_if_needed();
+        if (!parked_pairs_.empty()) admit_parked_pairs();  // a pair that could touch counts, as in a step
         dt_ = settings_.time_step_factor * critical_time_step_s();
         last_dt_step_ = step_;
     }
@@ -491,7 +519,25 @@ double Simulation::elastic_energy_j() const {
         const double fn = contacts_.normal_force[k];
         return 0.5 * fn * fn / kn + 0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
     };
-    const double energy = deterministic_sum(contacts_.size(), contact_energy) +
+    // Summed over the table the parked pairs would have joined (their terms are zeros), so that the sum's
+    // blocks, and its bits, do not depend on when they join.
+    double contacts_energy = 0.0;
+    if (parked_pairs_.empty()) {
+        contacts_energy = deterministic_sum(contacts_.size(), contact_energy);
+    } else {
+        const auto& ids = balls_.id;
+        std::vector<double> terms(contacts_.size() + parked_pairs_.size(), 0.0);
+        std::size_t before = 0;  // parked pairs that sort before entry k
+        for (std::size_t k = 0; k < contacts_.size(); ++k) {
+            const auto key = std::make_pair(ids[contacts_.ball1[k]], ids[contacts_.ball2[k]]);
+            while (before < parked_pairs_.size() &&
+                   std::make_pair(ids[parked_pairs_[before].first], ids[parked_pairs_[before].second]) < key)
+                ++before;
+            terms[k + before] = contact_energy(k);
+        }
+        contacts_energy = deterministic_sum(terms.size(), [&](std::size_t k) { return terms[k]; });
+    }
+    const double energy = contacts_energy +
                           deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; }) +
                           joint_energy_j();
     return bonds_.size() == 0 ? energy : energy + parallel_bond_energy_j();
@@ -538,7 +584,7 @@ std::size_t Simulation::memory_bytes() const {
     total += bytes(adjacency_.offsets) + bytes(adjacency_.entries) + bytes(wall_adjacency_.offsets) +
              bytes(wall_adjacency_.entries) + bytes(reference_positions_) + bytes(ball_records_);
     total += joints_.memory_bytes() + bytes(joint_adjacency_.offsets) + bytes(joint_adjacency_.entries) +
-             bytes(joint_delete_);
+             bytes(joint_delete_) + bytes(parked_pairs_);
     total += bytes(bonds_.ball1) + bytes(bonds_.ball2) + bytes(bonds_.bond) + bytes(bonds_.force) +
              bytes(bonds_.moment2) + bytes(bond_adjacency_.offsets) + bytes(bond_adjacency_.entries);
     return total;

@@ -26,10 +26,13 @@ struct SimulationSettings {
     bool reference_joint_kernel = false;  ///< true: every joint by flat_joint_step (tests of the fast path)
     bool reference_contact_kernel = false;  ///< true: every ball–ball contact and every ball's update one by one
                                             ///< (tests of the linear and integration kernels)
+    bool reference_freed_pairs = false;  ///< true: a deleted joint's pair joins the contact table at once, not
+                                         ///< parked until it could touch (tests of parking)
 };
 
 /// Time spent in each stage of the step [s], accumulated. joints: the joint kernels; joint_events: the
-/// serial part after them (the step's cracks in order, deletions, freed pairs into the contact table).
+/// serial part after them (the step's cracks in order, deletions, freed pairs into the contact table as
+/// they come to touch).
 struct StageTimes {
     double neighbours = 0, time_step = 0, pack = 0, contacts = 0, joints = 0, joint_events = 0, walls = 0, gather = 0,
            integrate = 0;
@@ -142,9 +145,15 @@ public:
     /// elements the normal part is N²/(2·k_n·A_closed)).
     double joint_energy_j() const;
 
+    /// The ball–ball contact table. The pairs of joints deleted since the last neighbour rebuild join it
+    /// only at the first step they could touch (parked_pairs_), so until then it lacks pairs that are apart.
     const BallContacts& ball_contacts() const { return contacts_; }
     const WallContacts& wall_contacts() const { return wall_contacts_; }
     std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+    /// Freed pairs that joined the contact table because they could touch, before a rebuild took them.
+    std::uint64_t admitted_pairs() const { return admitted_pairs_; }
+    /// Freed pairs parked out of the contact table now (apart since their joint's deletion).
+    std::size_t parked_pair_count() const { return parked_pairs_.size(); }
     /// Forces a neighbour rebuild at the next step (after balls or radii were edited by hand).
     void invalidate_neighbours() { neighbours_valid_ = false; }
     const StageTimes& stage_times() const { return times_; }
@@ -161,6 +170,9 @@ public:
 
 private:
     void update_neighbours_if_needed();
+    /// Moves the parked pairs that could touch now (within 1e-9 of their radii's sum) into the contact
+    /// table and its adjacency; the others stay parked.
+    void admit_parked_pairs();
     /// Copies every ball's position, radius, velocity and spin into ball_records_ (the kernels' view).
     void pack_ball_records();
     void compute_contact_forces();
@@ -192,6 +204,14 @@ private:
     std::vector<CrackEvent> step_cracks_;
     std::vector<std::vector<CrackEvent>> thread_cracks_;
     std::vector<std::uint8_t> joint_delete_;
+    /// Pairs freed by a joint's deletion that are not in the contact table yet, sorted like it. A deletion
+    /// finds its balls apart, and a pair that is apart adds nothing to any step (its slots hold zeros, its
+    /// state is a new pair's), so it joins the table only at the first step it could touch, or at the next
+    /// neighbour rebuild, which finds it by search: the same bits as joining at once, without a pass over
+    /// the whole table at every step that deletes a joint. Checkpoints and the energy sum see the table
+    /// the pairs would have joined.
+    std::vector<BallPair> parked_pairs_;
+    std::uint64_t admitted_pairs_ = 0;
     std::vector<std::uint64_t> joint_intact_parts_, joint_unbonded_parts_;
     std::uint64_t intact_joint_steps_ = 0, unbonded_kernel_joint_steps_ = 0;
     /// Per thread: the nonzero slip energies of one block's joints, summed in joint order.

@@ -33,7 +33,13 @@ void Simulation::save_state(BinaryWriter& w) const {
     for (const Wall& wall : walls_) {
         w.put(wall.point_m); w.put(wall.normal); w.put(wall.velocity_m_per_s); w.put(wall.force_n); w.put(wall.start_point_m);
     }
-    contact_arrays(contacts_, put);
+    if (parked_pairs_.empty()) {
+        contact_arrays(contacts_, put);
+    } else {  // the table the parked pairs would have joined: the state a resumed run needs is the same
+        BallContacts settled = contacts_;
+        settled.insert(parked_pairs_, balls_.id);
+        contact_arrays(settled, put);
+    }
     wall_contact_arrays(wall_contacts_, put);
     w.put(static_cast<std::int32_t>(joints_.elements_per_joint));
     for_each_array(joints_, put, put);
@@ -67,6 +73,7 @@ void Simulation::load_state(BinaryReader& r) {
         wall.start_point_m = r.vec3();
     }
     contact_arrays(contacts_, get);
+    parked_pairs_.clear();
     wall_contact_arrays(wall_contacts_, get);
     for (std::size_t k = 0; k < contacts_.size(); ++k)
         if (contacts_.ball1[k] >= balls || contacts_.ball2[k] >= balls) r.fail("a contact names a ball that is not there");
@@ -99,7 +106,7 @@ void Simulation::load_state(BinaryReader& r) {
     // Derived data: rebuilt exactly as a step builds them.
     adjacency_.build(contacts_, balls);
     wall_adjacency_.build(wall_contacts_, balls);
-    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls);
+    joint_adjacency_.build(joints_.ball1, joints_.ball2, balls, joints_.active.data());
     joint_delete_.assign(joints_.size(), 0);
     bond_adjacency_.build(bonds_.ball1, bonds_.ball2, balls);
 }

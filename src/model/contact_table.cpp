@@ -181,9 +181,10 @@ void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& 
 }
 
 void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
-                      std::size_t ball_count) {
+                      std::size_t ball_count, const std::uint8_t* keep) {
     offsets.assign(ball_count + 1, 0);
     for (std::size_t k = 0; k < first.size(); ++k) {
+        if (keep != nullptr && !keep[k]) continue;
         ++offsets[first[k] + 1];
         ++offsets[second[k] + 1];
     }
@@ -193,6 +194,7 @@ void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector
     // Pairs are sorted by (id1, id2): a ball's entries as second (partners of smaller id, in id
     // order) all come before its entries as first (partners of larger id, in id order).
     for (std::size_t k = 0; k < first.size(); ++k) {
+        if (keep != nullptr && !keep[k]) continue;
         const auto idx = static_cast<std::uint32_t>(k);
         entries[fill[first[k]]++] = idx << 1;
         entries[fill[second[k]]++] = (idx << 1) | 1u;

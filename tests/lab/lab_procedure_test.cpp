@@ -53,10 +53,11 @@ LabTestSpec ucs_spec() {
 
 /// A UCS test set up on the small cylinder, for stepping by hand.
 struct SmallUcs {
-    Specimen specimen = small_cylinder(0.008, 0.016);
-    Simulation sim = loaded(specimen);
-    LabTest test{ucs_spec(), specimen.vessel};
-    SmallUcs() {
+    Specimen specimen;
+    Simulation sim;
+    LabTest test;
+    explicit SmallUcs(double diameter_m = 0.008, double height_m = 0.016)
+        : specimen(small_cylinder(diameter_m, height_m)), sim(loaded(specimen)), test(ucs_spec(), specimen.vessel) {
         set_thread_count(1);
         test.setup(sim);
     }
@@ -115,8 +116,8 @@ TEST(LabTest, PlatenWorkBoundsTheEnergyTheSpecimenHoldsBeforeItCracks) {
 // Steps the small UCS to step 205, lets `inject` spoil one ball (the store index it returns), steps on until the
 // test stops, and returns the fault with the spoiled ball's id.
 template <class Inject>
-std::pair<std::string, std::uint64_t> fault_after(Inject inject) {
-    SmallUcs u;
+std::pair<std::string, std::uint64_t> fault_after(Inject inject, double diameter_m = 0.008, double height_m = 0.016) {
+    SmallUcs u(diameter_m, height_m);
     for (int k = 0; k < 205; ++k) u.test.step(u.sim);
     EXPECT_FALSE(u.test.done());
     const std::size_t victim = inject(u.sim.balls());
@@ -135,6 +136,23 @@ TEST(LabTest, ANonFiniteForceStopsTheRunNamingTheBall) {
     EXPECT_NE(why.find("ball " + std::to_string(id) + " has a non-finite"), std::string::npos) << why;
     EXPECT_NE(why.find("time step"), std::string::npos) << why;
     EXPECT_EQ(why.rfind("step 206: ball", 0), 0u) << why;  // found in the step after the injection
+}
+
+TEST(LabTest, TheFaultNamesTheFirstSpoiledBallInStoreOrderOnTwoThreads) {
+    // Two balls spoiled in the two threads' halves: the threads find one each, and the message must name
+    // the first in store order, as a serial pass would.
+    std::size_t first = 0;
+    const auto [why, id] = fault_after([&first](BallStore& b) {
+        set_thread_count(2);
+        EXPECT_GE(b.size(), kParallelMin);  // the check is shared among the threads at this size
+        first = b.size() / 4;
+        b.applied_force[first] = {std::nan(""), 0.0, 0.0};
+        b.applied_force[3 * b.size() / 4] = {0.0, std::nan(""), 0.0};
+        return first;
+    }, 0.011, 0.016);
+    set_thread_count(1);
+    EXPECT_NE(why.find("ball " + std::to_string(id) + " has a non-finite"), std::string::npos) << why;
+    EXPECT_EQ(why.rfind("step 206: ball", 0), 0u) << why;
 }
 
 TEST(LabTest, AnInfiniteSpinStopsTheRunInTheNextStep) {

@@ -124,12 +124,18 @@ TEST(FlatJointBreakage, FullyBrokenJointOpenedBeyondTheDeletionGapIsDeleted) {
     const std::uint64_t rebuilds = sim.neighbour_rebuilds();
     sim.run(3);
     EXPECT_EQ(sim.joint_counts().deleted, 1u);
-    // The freed pair joined the contact table without a neighbour search.
+    // The freed pair is apart, so it waits outside the contact table, without a neighbour search.
     EXPECT_EQ(sim.neighbour_rebuilds(), rebuilds);
-    ASSERT_EQ(sim.ball_contacts().size(), 1u);
-    // Back into contact: the pair is a linear contact now (compression, no joint).
+    EXPECT_EQ(sim.ball_contacts().size(), 0u);
+    EXPECT_EQ(sim.parked_pair_count(), 1u);
+    // Back into contact: the pair joins the table as it comes to touch, still without a search, and is a
+    // linear contact now (compression, no joint).
     sim.balls().velocity[1] = {-1.0, 0, 0};
     sim.run(120);
+    EXPECT_EQ(sim.neighbour_rebuilds(), rebuilds);
+    EXPECT_EQ(sim.admitted_pairs(), 1u);
+    EXPECT_EQ(sim.parked_pair_count(), 0u);
+    ASSERT_EQ(sim.ball_contacts().size(), 1u);
     // The last force was computed before the last step's move of 1e-8 m.
     const double overlap = 2 * kR - sim.balls().position[1].x - 1e-8;
     ASSERT_GT(overlap, 0.0);
