@@ -4,11 +4,11 @@
 
 #include "core/kernel_isa.hpp"
 #include "core/parallel.hpp"
-#include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
 #include "support/bitwise.hpp"
 #include "support/breakable_material.hpp"
+#include "support/random_motion.hpp"
 
 namespace crushlab {
 namespace {
@@ -32,10 +32,7 @@ SqueezeResult squeeze(bool reference, int rings, int sectors, int steps, double 
     s.damping = expansion_per_s > 0.0 ? 0.0 : 0.2;
     s.reference_joint_kernel = reference;
     Simulation sim(s);
-    Rng rng(11);
-    for (BallSpec b : packing) {
-        b.velocity_m_per_s = {rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
-        b.spin_rad_per_s = {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    for (BallSpec b : test::with_random_motion(packing, 11, 0.05, 50)) {
         b.velocity_m_per_s = b.velocity_m_per_s + (b.position_m - Vec3{0.5 * side, 0.5 * side, 0.5 * side}) * expansion_per_s;
         sim.balls().add(b);
     }

@@ -6,11 +6,11 @@
 
 #include "core/binary_archive.hpp"
 #include "core/parallel.hpp"
-#include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
 #include "support/bitwise.hpp"
 #include "support/breakable_material.hpp"
+#include "support/random_motion.hpp"
 
 namespace crushlab {
 namespace {
@@ -22,12 +22,7 @@ Simulation squeezed(bool reference_freed_pairs, const std::vector<BallSpec>& pac
     s.damping = 0.1;
     s.reference_freed_pairs = reference_freed_pairs;
     Simulation sim(s);
-    Rng rng(5);
-    for (BallSpec b : packing) {
-        b.velocity_m_per_s = {rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2)};
-        b.spin_rad_per_s = {rng.uniform(-100, 100), rng.uniform(-100, 100), rng.uniform(-100, 100)};
-        sim.balls().add(b);
-    }
+    for (const BallSpec& b : test::with_random_motion(packing, 5, 0.2, 100)) sim.balls().add(b);
     std::vector<Wall> walls = box_walls({}, {side, side, side});
     walls[5].velocity_m_per_s = {0, 0, -1.0};
     for (const Wall& w : walls) sim.add_wall(w);
