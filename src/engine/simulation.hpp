@@ -204,8 +204,9 @@ private:
     std::vector<CrackEvent> step_cracks_;
     std::vector<std::vector<CrackEvent>> thread_cracks_;
     std::vector<std::uint8_t> joint_delete_;
-    /// Pairs freed by a joint's deletion that are not in the contact table yet, sorted like it. A deletion
-    /// finds its balls apart, and a pair that is apart adds nothing to any step (its slots hold zeros, its
+    /// Pairs freed by a joint's deletion that are not in the contact table yet, sorted like it. The gap and
+    /// PFC rules delete a joint with its balls apart (the diameter rule may not: such a pair joins at the
+    /// next step's start), and a pair that is apart adds nothing to any step (its slots hold zeros, its
     /// state is a new pair's), so it joins the table only at the first step it could touch, or at the next
     /// neighbour rebuild, which finds it by search: the same bits as joining at once, without a pass over
     /// the whole table at every step that deletes a joint. Checkpoints and the energy sum see the table
