@@ -167,6 +167,12 @@ void Simulation::admit_parked_pairs() {
     times_.joint_events += seconds_since(t0);
 }
 
+BallContacts Simulation::settled_contacts() const {
+    BallContacts table = contacts_;
+    table.insert(parked_pairs_, balls_.id);
+    return table;
+}
+
 double Simulation::time_step_s() {
     if (settings_.fixed_time_step_s > 0.0) return settings_.fixed_time_step_s;
     if (dt_ == 0.0 || step_ - last_dt_step_ >= static_cast<std::uint64_t>(settings_.time_step_interval)) {
@@ -512,32 +518,18 @@ double Simulation::kinetic_energy_j() const {
 double Simulation::elastic_energy_j() const {
     // ½F_n²/k_n + ½|F_s|²·κ/k_n of each touching contact, k_n from the radii as in the step.
     const LinearParams& p = settings_.linear;
+    // Over the table the parked pairs would have joined (their terms are zeros), so that the sum's blocks,
+    // and its bits, do not depend on when they join.
+    const BallContacts settled = parked_pairs_.empty() ? BallContacts{} : settled_contacts();
+    const BallContacts& c = parked_pairs_.empty() ? contacts_ : settled;
     const auto contact_energy = [&](std::size_t k) {
-        if (!contacts_.touching[k]) return 0.0;
-        const double ri = balls_.radius[contacts_.ball1[k]], rj = balls_.radius[contacts_.ball2[k]];
+        if (!c.touching[k]) return 0.0;
+        const double ri = balls_.radius[c.ball1[k]], rj = balls_.radius[c.ball2[k]];
         const double kn = linear_normal_stiffness(p, std::min(ri, rj), ri + rj);
-        const double fn = contacts_.normal_force[k];
-        return 0.5 * fn * fn / kn + 0.5 * norm2(contacts_.shear_force[k]) * p.stiffness_ratio / kn;
+        const double fn = c.normal_force[k];
+        return 0.5 * fn * fn / kn + 0.5 * norm2(c.shear_force[k]) * p.stiffness_ratio / kn;
     };
-    // Summed over the table the parked pairs would have joined (their terms are zeros), so that the sum's
-    // blocks, and its bits, do not depend on when they join.
-    double contacts_energy = 0.0;
-    if (parked_pairs_.empty()) {
-        contacts_energy = deterministic_sum(contacts_.size(), contact_energy);
-    } else {
-        const auto& ids = balls_.id;
-        std::vector<double> terms(contacts_.size() + parked_pairs_.size(), 0.0);
-        std::size_t before = 0;  // parked pairs that sort before entry k
-        for (std::size_t k = 0; k < contacts_.size(); ++k) {
-            const auto key = std::make_pair(ids[contacts_.ball1[k]], ids[contacts_.ball2[k]]);
-            while (before < parked_pairs_.size() &&
-                   std::make_pair(ids[parked_pairs_[before].first], ids[parked_pairs_[before].second]) < key)
-                ++before;
-            terms[k + before] = contact_energy(k);
-        }
-        contacts_energy = deterministic_sum(terms.size(), [&](std::size_t k) { return terms[k]; });
-    }
-    const double energy = contacts_energy +
+    const double energy = deterministic_sum(c.size(), contact_energy) +
                           deterministic_sum(wall_contacts_.size(), [&](std::size_t k) { return wall_contacts_.energy[k]; }) +
                           joint_energy_j();
     return bonds_.size() == 0 ? energy : energy + parallel_bond_energy_j();

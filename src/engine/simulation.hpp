@@ -173,6 +173,9 @@ private:
     /// Moves the parked pairs that could touch now (within 1e-9 of their radii's sum) into the contact
     /// table and its adjacency; the others stay parked.
     void admit_parked_pairs();
+    /// A copy of the contact table with the parked pairs in it, as fresh contacts out of touch: the table
+    /// joining them at once would have (checkpoints, the elastic-energy sum).
+    BallContacts settled_contacts() const;
     /// Copies every ball's position, radius, velocity and spin into ball_records_ (the kernels' view).
     void pack_ball_records();
     void compute_contact_forces();

@@ -36,8 +36,7 @@ void Simulation::save_state(BinaryWriter& w) const {
     if (parked_pairs_.empty()) {
         contact_arrays(contacts_, put);
     } else {  // the table the parked pairs would have joined: the state a resumed run needs is the same
-        BallContacts settled = contacts_;
-        settled.insert(parked_pairs_, balls_.id);
+        const BallContacts settled = settled_contacts();
         contact_arrays(settled, put);
     }
     wall_contact_arrays(wall_contacts_, put);
