@@ -128,7 +128,7 @@ namespace {
 struct LabCheckpoint {
     RunStreams::Positions streams_at;
     double earlier_s = 0.0;
-    std::string snapshots;
+    nlohmann::json snapshots = nlohmann::json::array();  ///< the summary's list of snapshots so far
     std::vector<std::pair<double, std::string>> series;
     RunProfile profile_before, profile_at_peak;
 };
@@ -137,7 +137,7 @@ LabCheckpoint read_lab_checkpoint(BinaryReader& r, LabRig& rig) {
     LabCheckpoint k;
     k.streams_at = RunStreams::load(r);
     k.earlier_s = r.get<double>();
-    k.snapshots = r.string();
+    k.snapshots = nlohmann::json::parse(r.string());
     k.series = get_series(r);
     rig.sim.load_state(r);
     rig.test.load_state(r);
@@ -173,29 +173,23 @@ nlohmann::json run_lab(const LabCase& c, const LabRunOptions& o) {
     for (const MaterialChange& m : rig.material_changes) material_override[m.key] = {{"stored", m.stored}, {"used", m.used}};
     const BondedConeParams cone_params{c.test.cone_joint_fraction, c.test.cone_max_mass_share};
 
-    // What a checkpoint restores besides the engine and the test.
-    nlohmann::json snapshots = nlohmann::json::array();
-    RunStreams::Positions streams_at;
-    std::vector<std::pair<double, std::string>> series;
-    // Where the time goes: the stretches before this process (from the checkpoint), and the totals when
-    // the load last rose to a new peak (the split between the phases before and after the peak).
-    RunProfile profile_before, profile_at_peak;
+    // What a checkpoint restores besides the engine and the test (empty on a fresh run). Its profiles say
+    // where the time went: the stretches before this process, and the totals when the load last rose to a
+    // new peak (the split between the phases before and after the peak).
+    LabCheckpoint restored;
+    nlohmann::json& snapshots = restored.snapshots;
+    const RunProfile& profile_before = restored.profile_before;
+    RunProfile& profile_at_peak = restored.profile_at_peak;
     session.open([&](BinaryReader& r) {
-        LabCheckpoint k = read_lab_checkpoint(r, rig);
-        streams_at = k.streams_at;
-        snapshots = nlohmann::json::parse(k.snapshots);
-        series = std::move(k.series);
-        profile_before = k.profile_before;
-        profile_at_peak = k.profile_at_peak;
-        return k.earlier_s;
+        restored = read_lab_checkpoint(r, rig);
+        return restored.earlier_s;
     }, {"vtk", "snapshots"});
     if (resuming && o.progress)
         std::fprintf(stderr, "%s: resuming from its checkpoint at step %llu\n", o.out_dir.c_str(),
                      static_cast<unsigned long long>(sim.step_count()));
-    RunStreams streams(dir, test.columns(), true, resuming ? &streams_at : nullptr);
+    RunStreams streams(dir, test.columns(), true, resuming ? &restored.streams_at : nullptr);
     PvdSeries pvd((dir / "vtk" / "balls.pvd").string());
-    pvd.restore(series);
-    // A snapshot: the balls as VTK for ParaView and as CSV for the plotting tools (the cross-sections).
+    pvd.restore(restored.series);
     // A snapshot: the balls, joints and cracks so far as VTK for ParaView, the balls as CSV for the plotting
     // tools, and an entry in the summary's list with the load and the plates. The joint and crack series
     // (.pvd) are rebuilt from that list, which the checkpoint holds.
