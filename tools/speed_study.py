@@ -1,13 +1,44 @@
 #!/usr/bin/env python3
-"""Quasi-static loading-speed study (docs/validation.md): runs one paper test at several closing speeds
-and genesis seeds on a chosen specimen size and tabulates the peak, its seed scatter and the force
-balance. Usage:
+"""Quasi-static loading-speed study (docs/validation.md, "Loading speed: the quasi-static checks"): runs one
+paper test at several closing speeds and genesis seeds on a chosen specimen size, or reads runs made
+already, and tabulates the result, its seed scatter, the force balance and the two checks' verdicts.
+
   tools/speed_study.py ball_plane --speeds 0.4 0.2 0.1 0.05 --seeds 1 2 --size 0.02 [--height 0.01]
-Writes <out>/study.md and <out>/study.json (default out: runs/speed_study/<test>)."""
-import argparse, json, os, re, subprocess, sys, statistics
+  tools/speed_study.py --runs RUN_DIR ... [--scatter S] [--plot curves.png]
+
+The checks: (1) the force balance, max |F_top - F_bottom| up to the peak below 2 % of the peak
+(`force_imbalance_to_peak`), at every seed; (2) halving the speed moves the result by less than the
+yardstick (the shift is the mean over the seeds run at both speeds, or the difference of the means where
+no seed was): `--scatter` (in the result's own unit: MPa, MPa, kN) when given, else the seed range at the
+faster speed (which needs two seeds there). With three or more speeds in a chain of halvings whose last
+two shifts have the same sign and shrink, the shifts are extrapolated as a geometric series (each halving
+moves the result by r times the one before, r = last shift / the one before it; the result is then
+U(v) = U0 + c v^p with p = log2(1/r)): the slow limit U0, and the fastest speed whose own halving the
+series puts below the yardstick, with the steps that check would take (a run there and one at half of
+it; the steps grow as 1/v from the slowest run's). `--plot` draws the runs' load curves in one picture
+(UCS: axial stress against axial strain; Brazilian and ball-plane: force against displacement), each
+run's peak marked.
+
+Writes OUT/study.md and OUT/study.json (default OUT: runs/speed_study/<test>; with --runs, the tables go to
+stdout only unless --out is given). Exit status 2 on unreadable or mixed runs."""
+import argparse, csv, json, math, os, re, subprocess, sys, statistics
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
+
+# What each test reports as its result, the unit the tables print it in, and its load curve.
+RESULT = {"ucs": ("ucs_pa", 1e6, "MPa"), "brazilian": ("tensile_strength_pa", 1e6, "MPa"),
+          "ball_plane": ("peak_force_n", 1e3, "kN")}
+CURVE = {"ucs": ("axial_strain", 100.0, "axial strain (%)", "stress_pa", 1e6, "axial stress (MPa)"),
+         "brazilian": ("displacement_m", 1e3, "displacement (mm)", "force_n", 1e3, "force (kN)"),
+         "ball_plane": ("displacement_m", 1e3, "displacement (mm)", "force_n", 1e3, "force (kN)")}
+BALANCE_LIMIT = 0.02
+
+
+def fail(message):
+    print("speed_study.py: error: " + message, file=sys.stderr)
+    sys.exit(2)
+
 
 def case_text(test, speed, seed, size, height):
     text = open(os.path.join(root, "examples", "gypsum", test + ".toml")).read()
@@ -22,53 +53,196 @@ def case_text(test, speed, seed, size, height):
         sub("height_m", repr(height))
     return text
 
+
+def read_run(run_dir):
+    """One row of the study from a finished lab run's summary.json."""
+    path = os.path.join(run_dir, "summary.json")
+    try:
+        s = json.load(open(path))
+    except (OSError, ValueError) as e:
+        fail("%s: %s (is %s a finished lab-test run directory?)" % (path, e, run_dir))
+    test = s.get("test")
+    if test not in RESULT:
+        fail("%s: \"test\" is %r; allowed: %s" % (path, test, ", ".join(sorted(RESULT))))
+    for key in ("closing_speed_m_per_s", "force_imbalance_to_peak", RESULT[test][0]):
+        if not isinstance(s.get(key), (int, float)):
+            fail("%s: the number \"%s\" is missing" % (path, key))
+    seed = (s.get("specimen") or {}).get("seed", s.get("seed"))
+    return {"dir": run_dir, "test": test, "speed": s["closing_speed_m_per_s"], "seed": seed,
+            "value": s[RESULT[test][0]], "imbalance": s["force_imbalance_to_peak"], "steps": s.get("steps", 0),
+            "wall_seconds": s.get("wall_seconds", 0.0), "balls": s.get("balls"),
+            "young_modulus_pa": s.get("young_modulus_pa"), "poisson_ratio": s.get("poisson_ratio"),
+            "stiffness_n_per_m": s.get("stiffness_n_per_m")}
+
+
+def is_halving(fast, slow):
+    return abs(slow - fast / 2) <= 1e-9 * fast
+
+
+def analyse(rows, scatter=None):
+    """The checks' verdicts and the extrapolation, from rows of one test (read_run's). `scatter` is the
+    yardstick of check (2) in the result's own unit [Pa or N]; None: the seed range at the faster speed."""
+    speeds = sorted({r["speed"] for r in rows}, reverse=True)
+    per = {}
+    for v in speeds:
+        r = [x for x in rows if x["speed"] == v]
+        values = [x["value"] for x in r]
+        per[v] = {"speed": v, "values": values, "seeds": [x["seed"] for x in r], "mean": statistics.mean(values),
+                  "range": max(values) - min(values) if len(values) > 1 else None,
+                  "imbalance": max(x["imbalance"] for x in r),
+                  "balance_passes": all(x["imbalance"] < BALANCE_LIMIT for x in r),
+                  "steps": max(x["steps"] for x in r)}
+    halvings = []
+    for fast, slow in zip(speeds, speeds[1:]):
+        if not is_halving(fast, slow):
+            continue
+        # Paired over the seeds run at both speeds where there are any (the seed scatter then stays out of
+        # the shift), else the difference of the means.
+        by_seed = lambda v: {x["seed"]: x["value"] for x in rows if x["speed"] == v and x["seed"] is not None}
+        a, b = by_seed(fast), by_seed(slow)
+        common = sorted(set(a) & set(b))
+        if common:
+            shift = statistics.mean(b[k] - a[k] for k in common)
+        else:
+            shift = per[slow]["mean"] - per[fast]["mean"]
+        yardstick = scatter if scatter is not None else per[fast]["range"]
+        halvings.append({"fast": fast, "slow": slow, "shift": shift, "paired_seeds": common,
+                         "reference": statistics.mean(a[k] for k in common) if common else per[fast]["mean"],
+                         "yardstick": yardstick, "passes": None if yardstick is None else abs(shift) < yardstick})
+    out = {"speeds": [per[v] for v in speeds], "halvings": halvings, "extrapolation": None}
+    # The geometric series of the last two halvings of one chain.
+    if len(halvings) >= 2 and halvings[-2]["slow"] == halvings[-1]["fast"]:
+        d1, d2 = halvings[-2]["shift"], halvings[-1]["shift"]
+        if d1 != 0 and 0 < d2 / d1 < 1:
+            r = d2 / d1
+            last = halvings[-1]["slow"]
+            limit = per[last]["mean"] + d2 * r / (1 - r)
+            e = {"ratio": r, "exponent": math.log2(1 / r), "limit": limit, "from_speed": last}
+            yardstick = halvings[-1]["yardstick"]
+            if yardstick:
+                # The halving of last/2^j moves the result by d2·r^(j+1): the first j where that is below the yardstick.
+                j = 0
+                while abs(d2) * r ** (j + 1) >= yardstick and j < 60:
+                    j += 1
+                v = last / 2 ** j
+                e["fastest_passing_speed"] = v
+                e["its_shift"] = d2 * r ** (j + 1)
+                # Its check: a run at v and one at v/2, the steps ∝ 1/v from the slowest run's.
+                e["steps_for_its_check"] = per[last]["steps"] * (last / v) * 3
+            out["extrapolation"] = e
+    return out
+
+
+def report_lines(test, analysis):
+    name, scale, unit = RESULT[test]
+    f = lambda x: "%.5g" % (x / scale)
+    lines = ["| speed (m/s) | %s per seed (%s) | mean | seed range | max imbalance to peak | check (1) | steps of the run |" % (name, unit),
+             "|---|---|---|---|---|---|---|"]
+    for s in analysis["speeds"]:
+        lines.append("| %g | %s | %s | %s | %.2f %% | %s | %d |" % (
+            s["speed"], ", ".join(f(v) for v in s["values"]), f(s["mean"]), "—" if s["range"] is None else f(s["range"]),
+            100 * s["imbalance"], "passes" if s["balance_passes"] else "fails", s["steps"]))
+    lines.append("")
+    for h in analysis["halvings"]:
+        verdict = ("no yardstick (one seed at %g m/s; give --scatter)" % h["fast"] if h["passes"] is None else
+                   "check (2) %s for %g m/s" % ("passes" if h["passes"] else "fails", h["fast"]))
+        against = "" if h["yardstick"] is None else " against %s %s (%.1f ×)" % (f(h["yardstick"]), unit, abs(h["shift"]) / h["yardstick"])
+        paired = ("seed %s" % ", ".join(str(k) for k in h["paired_seeds"]) if h["paired_seeds"] else "the mean")
+        lines.append("halving %g -> %g m/s moves %s by %s %s (%+.2f %%)%s: %s" % (
+            h["fast"], h["slow"], paired, f(h["shift"]), unit, 100 * h["shift"] / h["reference"], against, verdict))
+    e = analysis["extrapolation"]
+    if e:
+        lines.append("each halving moves it by %.3f × the one before (U = U0 + c·v^%.2f): slow limit %s %s" % (
+            e["ratio"], e["exponent"], f(e["limit"]), unit))
+        if "fastest_passing_speed" in e:
+            lines.append("the fastest speed the series puts through check (2): %g m/s (its halving %s %s); checking it "
+                         "takes about %.3g steps (a run there and one at half of it)" % (
+                             e["fastest_passing_speed"], f(e["its_shift"]), unit, e["steps_for_its_check"]))
+    return lines
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    test = rows[0]["test"]
+    xk, xs, xl, yk, ys, yl = CURVE[test]
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    for r in sorted(rows, key=lambda x: (-x["speed"], x["seed"] or 0)):
+        history = os.path.join(r["dir"], "history.csv")
+        if not os.path.isfile(history):
+            print("speed_study.py: %s has no history.csv: left out of the picture" % r["dir"], file=sys.stderr)
+            continue
+        with open(history) as h:
+            data = list(csv.DictReader(h))
+        x = [float(d[xk]) * xs for d in data]
+        y = [float(d[yk]) / ys for d in data]
+        label = "%g m/s" % r["speed"] + ("" if r["seed"] is None else ", seed %s" % r["seed"])
+        line, = ax.plot(x, y, lw=1.2, label=label)
+        k = max(range(len(y)), key=y.__getitem__)
+        ax.plot([x[k]], [y[k]], "o", color=line.get_color(), ms=4)
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
+    ax.set_title("%s: load curves by closing speed" % test.replace("_", "–"))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+
+
+def write_outputs(out, rows, analysis, lines):
+    os.makedirs(out, exist_ok=True)
+    json.dump({"runs": rows, "analysis": analysis}, open(os.path.join(out, "study.json"), "w"), indent=2)
+    open(os.path.join(out, "study.md"), "w").write("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("test", choices=["ucs", "brazilian", "ball_plane"])
-    ap.add_argument("--speeds", type=float, nargs="+", required=True)
+    ap.add_argument("test", nargs="?", choices=sorted(RESULT))
+    ap.add_argument("--speeds", type=float, nargs="+")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--size", type=float, required=True, help="specimen diameter [m]")
+    ap.add_argument("--size", type=float, help="specimen diameter [m]")
     ap.add_argument("--height", type=float, help="cylinder height [m] (UCS, Brazilian)")
+    ap.add_argument("--runs", nargs="+", metavar="RUN_DIR", help="tabulate these finished runs instead of running")
+    ap.add_argument("--scatter", type=float, help="check (2)'s yardstick in MPa (UCS, Brazilian) or kN (ball-plane)")
+    ap.add_argument("--plot", metavar="PNG", help="the runs' load curves in one picture")
     ap.add_argument("--exe", default=os.path.join(root, "build", "crushlab"))
     ap.add_argument("--out")
     ap.add_argument("--threads", type=int, default=0)
     a = ap.parse_args()
-    out = a.out or os.path.join(root, "runs", "speed_study", a.test)
-    os.makedirs(out, exist_ok=True)
-    key = {"ucs": "ucs_pa", "brazilian": "tensile_strength_pa", "ball_plane": "peak_force_n"}[a.test]
-    rows = []
-    for speed in a.speeds:
-        for seed in a.seeds:
-            name = "v%g_seed%d" % (speed, seed)
-            case = os.path.join(out, name + ".toml")
-            open(case, "w").write(case_text(a.test, speed, seed, a.size, a.height))
-            cmd = [a.exe, "run", case, "--out", os.path.join(out, name), "--force", "--quiet"]
-            if a.threads:
-                cmd += ["--threads", str(a.threads)]
-            print("running", " ".join(cmd), file=sys.stderr, flush=True)
-            subprocess.run(cmd, check=True)
-            s = json.load(open(os.path.join(out, name, "summary.json")))
-            rows.append({"speed": speed, "seed": seed, "value": s[key], "imbalance": s["force_imbalance_to_peak"],
-                         "steps": s["steps"], "wall_seconds": s["wall_seconds"], "balls": s["balls"],
-                         "young_modulus_pa": s.get("young_modulus_pa"), "poisson_ratio": s.get("poisson_ratio"),
-                         "stiffness_n_per_m": s.get("stiffness_n_per_m")})
-    json.dump(rows, open(os.path.join(out, "study.json"), "w"), indent=2)
-    lines = ["| speed (m/s) | %s per seed | mean | seed scatter | max imbalance to peak | steps | wall s |" % key,
-             "|---|---|---|---|---|---|---|"]
-    means = {}
-    for speed in a.speeds:
-        r = [x for x in rows if x["speed"] == speed]
-        vals = [x["value"] for x in r]
-        means[speed] = statistics.mean(vals)
-        lines.append("| %g | %s | %.5g | %.5g | %.2f %% | %d | %.0f |" % (
-            speed, ", ".join("%.5g" % v for v in vals), means[speed], max(vals) - min(vals),
-            100 * max(x["imbalance"] for x in r), r[0]["steps"], sum(x["wall_seconds"] for x in r)))
-    lines.append("")
-    for fast, slow in zip(a.speeds, a.speeds[1:]):
-        if abs(slow - fast / 2) < 1e-12 * fast:
-            lines.append("halving %g -> %g m/s moves the mean by %.5g" % (fast, slow, means[slow] - means[fast]))
-    open(os.path.join(out, "study.md"), "w").write("\n".join(lines) + "\n")
+    if a.runs:
+        rows = [read_run(d) for d in a.runs]
+        tests = {r["test"] for r in rows}
+        if len(tests) != 1:
+            fail("the runs are of different tests (%s); a study is of one" % ", ".join(sorted(tests)))
+        test = tests.pop()
+    else:
+        if a.test is None or not a.speeds or a.size is None:
+            fail("give TEST --speeds ... --size D to run a study, or --runs RUN_DIR ... to read one")
+        test = a.test
+        a.out = a.out or os.path.join(root, "runs", "speed_study", test)
+        os.makedirs(a.out, exist_ok=True)
+        rows = []
+        for speed in a.speeds:
+            for seed in a.seeds:
+                name = "v%g_seed%d" % (speed, seed)
+                case = os.path.join(a.out, name + ".toml")
+                open(case, "w").write(case_text(test, speed, seed, a.size, a.height))
+                cmd = [a.exe, "run", case, "--out", os.path.join(a.out, name), "--force", "--quiet"]
+                if a.threads:
+                    cmd += ["--threads", str(a.threads)]
+                print("running", " ".join(cmd), file=sys.stderr, flush=True)
+                subprocess.run(cmd, check=True)
+                rows.append(read_run(os.path.join(a.out, name)))
+    scatter = None if a.scatter is None else a.scatter * RESULT[test][1]
+    analysis = analyse(rows, scatter)
+    lines = report_lines(test, analysis)
+    if a.out:
+        write_outputs(a.out, rows, analysis, lines)
+    if a.plot:
+        plot(rows, a.plot)
     print("\n".join(lines))
+
 
 if __name__ == "__main__":
     main()

@@ -132,3 +132,63 @@ def test_scaling_table_gives_each_windows_speed_up_over_one_thread_beside_the_tr
     assert len(saved["runs"]) == 5 and saved["triad_bytes_per_second"] == {"1": 20e9, "2": 30e9}
     r = subprocess.run([sys.executable, SCALING_TABLE], capture_output=True, text=True)
     assert r.returncode != 0 and "Usage" in r.stderr
+
+
+SPEED_STUDY = os.path.join(SOURCE, "tools", "speed_study.py")
+
+
+def ucs_run(path, speed, seed, ucs_mpa, imbalance=0.005, steps=1000):
+    """A finished UCS run directory: its summary and a two-row load curve up to ucs_mpa."""
+    path.mkdir()
+    json.dump({"test": "ucs", "closing_speed_m_per_s": speed, "specimen": {"seed": seed}, "ucs_pa": ucs_mpa * 1e6,
+               "force_imbalance_to_peak": imbalance, "steps": steps, "wall_seconds": 1.0},
+              open(path / "summary.json", "w"))
+    with open(path / "history.csv", "w") as f:
+        f.write("step,axial_strain,stress_pa\n0,0,0\n%d,0.008,%r\n" % (steps, ucs_mpa * 1e6))
+    return str(path)
+
+
+def test_speed_study_gives_the_checks_verdicts_and_extrapolates_the_halvings(tmp_path):
+    # U(v) = 40 MPa + 80 MPa·s/m · v: each halving moves the UCS by half the one before (p = 1), and its
+    # slow limit is 40 MPa. Seeds 1 and 2 at 0.1 m/s differ by 0.3 MPa; seed 2's force balance fails.
+    runs = [ucs_run(tmp_path / "a", 0.1, 1, 48.0), ucs_run(tmp_path / "b", 0.1, 2, 48.3, imbalance=0.03),
+            ucs_run(tmp_path / "c", 0.05, 1, 44.0, steps=2000), ucs_run(tmp_path / "d", 0.025, 1, 42.0, steps=4000)]
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs"] + runs + ["--plot", str(tmp_path / "c.png")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[2].startswith("| 0.1 | 48, 48.3 | 48.15 | 0.3 | 3.00 % | fails |")
+    assert lines[3].startswith("| 0.05 | 44 | 44 | — | 0.50 % | passes |")
+    # Paired on seed 1: −4 MPa against the 0.3 MPa range at 0.1 m/s; one seed at 0.05 m/s: no yardstick.
+    assert "halving 0.1 -> 0.05 m/s moves seed 1 by -4 MPa (-8.33 %) against 0.3 MPa (13.3 ×): check (2) fails for 0.1 m/s" in lines
+    assert any(l.startswith("halving 0.05 -> 0.025 m/s moves seed 1 by -2 MPa") and "no yardstick" in l for l in lines)
+    assert "U = U0 + c·v^1.00): slow limit 40 MPa" in r.stdout
+    png = open(tmp_path / "c.png", "rb").read()
+    assert png[1:4] == b"PNG" and int.from_bytes(png[16:20], "big") == 770 and int.from_bytes(png[20:24], "big") == 495
+    # With a 0.3 MPa yardstick the halvings of 0.0125 and 0.00625 m/s move it by 1 and 0.5 MPa, that of
+    # 0.003125 by 0.25: 0.00625 m/s is the fastest to pass, and checking it takes a run there and one at
+    # half of it: 4,000 · 4 · (1 + 2) steps.
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs"] + runs + ["--scatter", "0.3", "--out", str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "check (2) fails for 0.05 m/s" in r.stdout
+    assert "the fastest speed the series puts through check (2): 0.00625 m/s (its halving -0.25 MPa)" in r.stdout
+    assert "about 4.8e+04 steps" in r.stdout
+    study = json.load(open(tmp_path / "out" / "study.json"))
+    assert abs(study["analysis"]["extrapolation"]["limit"] - 40e6) < 1e-3
+
+
+def test_speed_study_refuses_runs_it_cannot_read(tmp_path):
+    (tmp_path / "empty").mkdir()
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs", str(tmp_path / "empty")], capture_output=True, text=True)
+    assert r.returncode == 2 and "summary.json" in r.stderr and "empty" in r.stderr
+    a = ucs_run(tmp_path / "a", 0.1, 1, 48.0)
+    b = tmp_path / "b"
+    b.mkdir()
+    json.dump({"test": "brazilian", "closing_speed_m_per_s": 0.025, "tensile_strength_pa": 2e6,
+               "force_imbalance_to_peak": 0.002}, open(b / "summary.json", "w"))
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs", a, str(b)], capture_output=True, text=True)
+    assert r.returncode == 2 and "different tests" in r.stderr
+    json.dump({"test": "ucs", "closing_speed_m_per_s": 0.1}, open(b / "summary.json", "w"))
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs", str(b)], capture_output=True, text=True)
+    assert r.returncode == 2 and '"force_imbalance_to_peak" is missing' in r.stderr
