@@ -88,6 +88,7 @@ def analyse(rows, scatter=None):
         r = [x for x in rows if x["speed"] == v]
         values = [x["value"] for x in r]
         per[v] = {"speed": v, "values": values, "seeds": [x["seed"] for x in r], "mean": statistics.mean(values),
+                  "by_seed": {x["seed"]: x["value"] for x in r if x["seed"] is not None},
                   "range": max(values) - min(values) if len(values) > 1 else None,
                   "imbalance": max(x["imbalance"] for x in r),
                   "balance_passes": all(x["imbalance"] < BALANCE_LIMIT for x in r),
@@ -98,8 +99,7 @@ def analyse(rows, scatter=None):
             continue
         # Paired over the seeds run at both speeds where there are any (the seed scatter then stays out of
         # the shift), else the difference of the means.
-        by_seed = lambda v: {x["seed"]: x["value"] for x in rows if x["speed"] == v and x["seed"] is not None}
-        a, b = by_seed(fast), by_seed(slow)
+        a, b = per[fast]["by_seed"], per[slow]["by_seed"]
         common = sorted(set(a) & set(b))
         if common:
             shift = statistics.mean(b[k] - a[k] for k in common)
