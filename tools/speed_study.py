@@ -17,7 +17,11 @@ U(v) = U0 + c v^p with p = log2(1/r)): the slow limit U0, and the fastest speed 
 series puts below the yardstick, with the steps that check would take (a run there and one at half of
 it; the steps grow as 1/v from the slowest run's). `--plot` draws the runs' load curves in one picture
 (UCS: axial stress against axial strain; Brazilian and ball-plane: force against displacement), each
-run's peak marked.
+run's peak marked. `--secant-at S ...` (UCS only) reads the pre-peak response of each run at the given
+axial stresses [MPa] (or `half`, half the run's own peak): secant E = S / ε_a and ν = ε_r / ε_a, both strains
+from the measurement spheres at the first crossing of S, by the summary's own definitions (so `half` gives
+the summary's `young_modulus_pa` and `poisson_ratio`), with each speed's mean over its seeds and each
+halving's shift.
 
 Writes OUT/study.md and OUT/study.json (default OUT: runs/speed_study/<test>; with --runs, the tables go to
 stdout only unless --out is given). Exit status 2 on unreadable or mixed runs."""
@@ -161,6 +165,88 @@ def report_lines(test, analysis):
     return lines
 
 
+def history_columns(run_dir, names):
+    """The named columns of a run's history.csv as float lists, or None when it has no history."""
+    path = os.path.join(run_dir, "history.csv")
+    if not os.path.isfile(path):
+        return None
+    with open(path) as h:
+        data = list(csv.DictReader(h))
+    missing = [n for n in names if data and n not in data[0]]
+    if missing:
+        fail("%s: no column %s" % (path, ", ".join(missing)))
+    return {n: [float(d[n]) for d in data] for n in names}
+
+
+def value_at_first_crossing(y, level, last, v):
+    """v where y first reaches level (at or before index last), linear between the two samples: the
+    summary's own reading (src/lab/curves.cpp). None when y stays below it."""
+    for i in range(min(last + 1, len(y))):
+        if y[i] >= level:
+            if i == 0 or y[i] == y[i - 1]:
+                return v[i]
+            t = (level - y[i - 1]) / (y[i] - y[i - 1])
+            return v[i - 1] + t * (v[i] - v[i - 1])
+    return None
+
+
+def secants(rows, levels):
+    """Secant E and ν of each UCS run at each level ('half' or a stress in Pa), by speed, with each
+    halving's shift of the means."""
+    out = {"levels": [], "speeds": [], "halvings": []}
+    speeds = sorted({r["speed"] for r in rows}, reverse=True)
+    readings = {}
+    for r in rows:
+        c = history_columns(r["dir"], ["stress_pa", "axial_strain_spheres", "radial_strain"])
+        if c is None:
+            print("speed_study.py: %s has no history.csv: left out of the secant table" % r["dir"], file=sys.stderr)
+            continue
+        stress = c["stress_pa"]
+        peak = max(range(len(stress)), key=stress.__getitem__) if stress else 0
+        for level in levels:
+            s = 0.5 * stress[peak] if level == "half" else level
+            ea = value_at_first_crossing(stress, s, peak, c["axial_strain_spheres"])
+            er = value_at_first_crossing(stress, s, peak, c["radial_strain"])
+            if ea and ea > 0:
+                readings.setdefault(level, {}).setdefault(r["speed"], []).append((r["seed"], s / ea, er / ea))
+    for level in levels:
+        by_speed = readings.get(level, {})
+        row = {"level": level, "cells": []}
+        for v in speeds:
+            got = by_speed.get(v)
+            row["cells"].append(None if not got else {
+                "speed": v, "seeds": [g[0] for g in got], "young_modulus_pa": statistics.mean(g[1] for g in got),
+                "poisson_ratio": statistics.mean(g[2] for g in got)})
+        row["shifts"] = []
+        for a, b in zip(row["cells"], row["cells"][1:]):
+            if a and b and is_halving(a["speed"], b["speed"]):
+                row["shifts"].append({"fast": a["speed"], "slow": b["speed"],
+                                      "young_modulus": b["young_modulus_pa"] / a["young_modulus_pa"] - 1,
+                                      "poisson_ratio": b["poisson_ratio"] - a["poisson_ratio"]})
+        out["levels"].append(row)
+    out["speeds"] = speeds
+    return out
+
+
+def secant_lines(table):
+    speeds = table["speeds"]
+    shifts = [(a, b) for a, b in zip(speeds, speeds[1:]) if is_halving(a, b)]
+    head = ["secant at"] + ["%g m/s" % v for v in speeds] + ["shift %g → %g" % s for s in shifts]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for row in table["levels"]:
+        label = "half the peak" if row["level"] == "half" else "%.4g MPa" % (row["level"] / 1e6)
+        cells = []
+        for c in row["cells"]:
+            cells.append("—" if c is None else "%.4g GPa, %.3f (seed %s)" % (
+                c["young_modulus_pa"] / 1e9, c["poisson_ratio"], ", ".join(str(k) for k in c["seeds"])))
+        found = {(h["fast"], h["slow"]): h for h in row["shifts"]}
+        for s in shifts:
+            h = found.get(s)
+            cells.append("—" if h is None else "%+.1f %%, %+.3f" % (100 * h["young_modulus"], h["poisson_ratio"]))
+        lines.append("| %s: E, ν | %s |" % (label, " | ".join(cells)))
+    return lines
+
+
 def plot(rows, path):
     import matplotlib
     matplotlib.use("Agg")
@@ -206,6 +292,8 @@ def main():
     ap.add_argument("--runs", nargs="+", metavar="RUN_DIR", help="tabulate these finished runs instead of running")
     ap.add_argument("--scatter", type=float, help="check (2)'s yardstick in MPa (UCS, Brazilian) or kN (ball-plane)")
     ap.add_argument("--plot", metavar="PNG", help="the runs' load curves in one picture")
+    ap.add_argument("--secant-at", nargs="+", metavar="S",
+                    help="UCS: secant E and ν of each run at these axial stresses [MPa], or 'half' (half its own peak)")
     ap.add_argument("--exe", default=os.path.join(root, "build", "crushlab"))
     ap.add_argument("--out")
     ap.add_argument("--threads", type=int, default=0)
@@ -237,6 +325,19 @@ def main():
     scatter = None if a.scatter is None else a.scatter * RESULT[test][1]
     analysis = analyse(rows, scatter)
     lines = report_lines(test, analysis)
+    if a.secant_at:
+        if test != "ucs":
+            fail("--secant-at reads the UCS test's pre-peak response; these runs are of the %s test" % test)
+        levels = []
+        for text in a.secant_at:
+            try:
+                levels.append("half" if text == "half" else float(text) * 1e6)
+            except ValueError:
+                fail("--secant-at: %r is neither a stress in MPa nor 'half'" % text)
+            if levels[-1] != "half" and not levels[-1] > 0:
+                fail("--secant-at: %r must be a stress above 0 MPa" % text)
+        analysis["secants"] = secants(rows, levels)
+        lines += [""] + secant_lines(analysis["secants"])
     if a.out:
         write_outputs(a.out, rows, analysis, lines)
     if a.plot:

@@ -178,6 +178,40 @@ def test_speed_study_gives_the_checks_verdicts_and_extrapolates_the_halvings(tmp
     assert abs(study["analysis"]["extrapolation"]["limit"] - 40e6) < 1e-3
 
 
+def elastic_ucs_run(path, speed, seed, young_gpa, poisson, peak_mpa):
+    """A UCS run whose spheres read a linear-elastic response, σ = E·ε_a and ε_r = ν·ε_a, sampled every
+    3 MPa up to its peak and one sample after it: every secant of it is E and ν."""
+    ucs_run(path, speed, seed, peak_mpa)
+    with open(path / "history.csv", "w") as f:
+        f.write("step,axial_strain,stress_pa,axial_strain_spheres,radial_strain\n")
+        stresses = [3e6 * k for k in range(int(peak_mpa // 3) + 1)] + [peak_mpa * 1e6, 0.9 * peak_mpa * 1e6]
+        for k, sigma in enumerate(stresses):
+            ea = sigma / (young_gpa * 1e9) if k + 1 < len(stresses) else 2 * peak_mpa * 1e6 / (young_gpa * 1e9)
+            f.write("%d,%r,%r,%r,%r\n" % (k, 1.01 * ea, sigma, ea, poisson * ea))
+    return str(path)
+
+
+def test_speed_study_reads_the_pre_peak_secants_by_speed(tmp_path):
+    # Seeds 1 and 2 at 0.1 m/s (E 7.0 and 7.2 GPa, ν 0.20 and 0.22: means 7.1 GPa, 0.21) and seed 1 at
+    # 0.05 m/s (6.39 GPa, ν 0.24): the halving moves E by 6.39/7.1 − 1 = −10 % and ν by +0.03. 20 MPa falls
+    # between two samples (18 and 21 MPa): the crossing is interpolated, exactly so on a straight line.
+    runs = [elastic_ucs_run(tmp_path / "a", 0.1, 1, 7.0, 0.20, 40.0), elastic_ucs_run(tmp_path / "b", 0.1, 2, 7.2, 0.22, 41.0),
+            elastic_ucs_run(tmp_path / "c", 0.05, 1, 6.39, 0.24, 38.0)]
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs"] + runs + ["--secant-at", "20", "half", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert "| secant at | 0.1 m/s | 0.05 m/s | shift 0.1 → 0.05 |" in lines
+    assert "| 20 MPa: E, ν | 7.1 GPa, 0.210 (seed 1, 2) | 6.39 GPa, 0.240 (seed 1) | -10.0 %, +0.030 |" in lines
+    assert "| half the peak: E, ν | 7.1 GPa, 0.210 (seed 1, 2) | 6.39 GPa, 0.240 (seed 1) | -10.0 %, +0.030 |" in lines
+    study = json.load(open(tmp_path / "o" / "study.json"))
+    cell = study["analysis"]["secants"]["levels"][0]["cells"][1]
+    assert abs(cell["young_modulus_pa"] - 6.39e9) < 1e-3 and abs(cell["poisson_ratio"] - 0.24) < 1e-12
+    # Only the UCS has the spheres' strains; a stress must be a positive number.
+    r = subprocess.run([sys.executable, SPEED_STUDY, "--runs"] + runs + ["--secant-at", "x"], capture_output=True, text=True)
+    assert r.returncode == 2 and "'x' is neither a stress in MPa nor 'half'" in r.stderr
+
+
 def test_speed_study_refuses_runs_it_cannot_read(tmp_path):
     (tmp_path / "empty").mkdir()
     r = subprocess.run([sys.executable, SPEED_STUDY, "--runs", str(tmp_path / "empty")], capture_output=True, text=True)
