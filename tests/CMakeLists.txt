@@ -20,6 +20,7 @@ add_executable(crushlab_tests
   engine/linear_kernel_test.cpp
   engine/parked_pairs_test.cpp
   genesis/genesis_test.cpp
+  genesis/genesis_checkpoint_test.cpp
   genesis/bonded_model_test.cpp
   engine/prescribed_motion_test.cpp
   verification/collision_test.cpp
@@ -52,6 +53,7 @@ gtest_discover_tests(crushlab_tests PROPERTIES LABELS default ENVIRONMENT OMP_WA
 add_executable(crushlab_slow_tests
   verification/energy_gas_test.cpp
   genesis/paper_sphere_test.cpp
+  genesis/genesis_checkpoint_slow_test.cpp
   lab/paper_quick_test.cpp
   calibration/fit_slow_test.cpp
   calibration/slurm_slow_test.cpp

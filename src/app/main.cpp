@@ -181,6 +181,12 @@ int main(int argc, char** argv) {
     genesis->add_option("--threads", genesis_options.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
     genesis->add_option("--cache", genesis_options.cache_dir,
                         "Take the specimen from this specimen cache when it is there, and store it there when built");
+    genesis->add_option("--checkpoint-every", genesis_options.checkpoint_every_s,
+                        "Wall time between genesis checkpoints [s] (default 300; 0: only when stopped)")
+        ->check(CLI::NonNegativeNumber);
+    genesis->add_option("--stop-at-step", genesis_options.stop_at_step,
+                        "Stop the packing at its first boundary (every 100 steps) at or after this step, checkpointed; "
+                        "the same command without it continues");
 
     std::string info_path;
     bool info_json = false;
@@ -268,8 +274,8 @@ int main(int argc, char** argv) {
                                          "  crushlab run %s --out %s --resume\n", e.what(), case_path.c_str(), run_options.out_dir.c_str());
                     return 0;
                 }
-                std::fprintf(stderr, "\ncrushlab: %s by %s; checkpoint written. Resume with:\n  crushlab run %s --out %s --resume\n",
-                             e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", case_path.c_str(), run_options.out_dir.c_str());
+                std::fprintf(stderr, "\ncrushlab: %s by %s; %s. Resume with:\n  crushlab run %s --out %s --resume\n",
+                             e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", e.kept.c_str(), case_path.c_str(), run_options.out_dir.c_str());
                 return 128 + e.signal;
             } catch (const PhysicsFailure& e) {
                 std::fprintf(stderr, "\ncrushlab: the run was stopped: %s\n  (summary.json says \"failed\"; history.csv and "
@@ -313,7 +319,7 @@ int main(int argc, char** argv) {
             }
         } else if (*genesis) {
             if (*seed_option) genesis_options.seed = genesis_seed;
-            genesis_command(genesis_options);
+            return genesis_command(genesis_options);
         } else if (*info) {
             info_command(info_path, info_json);
         } else if (*bench) {
@@ -336,6 +342,9 @@ int main(int argc, char** argv) {
     } catch (const InputError& e) {
         std::fprintf(stderr, "crushlab: error: %s\n", e.what());
         return 2;
+    } catch (const RunInterrupted& e) {  // a command without resumption of its own (bench --lab in its genesis)
+        std::fprintf(stderr, "\ncrushlab: %s by %s; %s\n", e.what(), e.signal == SIGINT ? "SIGINT" : "SIGTERM", e.kept.c_str());
+        return 128 + e.signal;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "crushlab: failed: %s\n", e.what());
         return 1;

@@ -8,6 +8,8 @@
 #include <string>
 #include <tuple>
 
+#include "core/binary_archive.hpp"
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "engine/simulation.hpp"
 #include "genesis/random_packing.hpp"
@@ -277,62 +279,178 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
     return buf;
 }
 
+// The packing's boundaries (docs/genesis.md, "Interrupted genesis"): where in steps 2–4 a genesis is, the
+// top of a 100-step loop, and everything outside the simulation that the rest of the packing needs.
+enum class PackPhase : std::uint8_t { Packing = 1, Relax = 2, Scale = 3, Settle = 4 };
+constexpr std::uint32_t kPackStateVersion = 1;
+
+struct PackPosition {
+    PackPhase phase = PackPhase::Packing;
+    std::uint32_t iteration = 0;  ///< the radius scaling's iteration (Scale, Settle)
+    std::uint64_t steps = 0;      ///< steps of the current loop done
+    double scale = 1.0;           ///< the radius factor so far
+};
+
+const char* phase_name(PackPhase p) {
+    switch (p) {
+        case PackPhase::Packing: return "packing";
+        case PackPhase::Relax: return "relax";
+        case PackPhase::Scale: return "scaling";
+        case PackPhase::Settle: return "settle";
+    }
+    return "?";
+}
+
+struct GenesisStop {};  // unwinds a stopped packing to run_genesis (after its state is saved)
+
+class Boundaries {
+public:
+    Boundaries(Simulation& sim, const GenesisControl& c, double earlier_s)
+        : sim_(sim), control_(c), earlier_s_(earlier_s), start_(std::chrono::steady_clock::now()), last_save_(start_) {}
+
+    /// At the top of a 100-step loop: saves the state when a checkpoint is due or a stop is asked for, and
+    /// unwinds after a stop.
+    void at(const PackPosition& p) {
+        const bool stop = control_.stop && control_.stop(sim_.step_count());
+        const auto now = std::chrono::steady_clock::now();
+        const bool due = control_.checkpoint_every_s > 0.0 &&
+                         std::chrono::duration<double>(now - last_save_).count() >= control_.checkpoint_every_s;
+        if ((stop || due) && control_.save) {
+            BinaryWriter w;
+            w.put(kPackStateVersion);
+            w.put(static_cast<std::uint8_t>(p.phase));
+            w.put(p.iteration);
+            w.put(p.steps);
+            w.put(p.scale);
+            w.put(earlier_s_ + std::chrono::duration<double>(now - start_).count());
+            sim_.save_state(w);
+            control_.save(w, sim_.step_count());
+            last_save_ = std::chrono::steady_clock::now();
+        }
+        if (stop) throw GenesisStop{};
+    }
+
+private:
+    Simulation& sim_;
+    const GenesisControl& control_;
+    double earlier_s_;
+    std::chrono::steady_clock::time_point start_, last_save_;
+};
+
+/// The position a saved state holds, with the simulation (its cloud and vessel already in place) restored
+/// to it; the wall time of genesis before it in earlier_s.
+PackPosition restore_pack_state(BinaryReader& r, Simulation& sim, double& earlier_s) {
+    if (r.get<std::uint32_t>() != kPackStateVersion) r.fail("it holds a genesis state of another format");
+    PackPosition p;
+    const auto phase = r.get<std::uint8_t>();
+    if (phase < 1 || phase > 4) r.fail("its genesis stage is not one of the packing's");
+    p.phase = static_cast<PackPhase>(phase);
+    p.iteration = r.get<std::uint32_t>();
+    p.steps = r.get<std::uint64_t>();
+    p.scale = r.get<double>();
+    earlier_s = r.get<double>();
+    sim.load_state(r);
+    if (!r.done()) r.fail("it has data after the genesis state");
+    return p;
+}
+
+/// relax() with a boundary at the top of each 100 steps, at position `at` (at.steps: the steps it has done).
+std::uint64_t relax_at(Simulation& sim, double ratio, std::uint64_t max_steps, Boundaries& b, PackPosition at) {
+    std::uint64_t steps = at.steps;
+    while (steps < max_steps) {
+        at.steps = steps;
+        b.at(at);
+        sim.run(100);
+        steps += 100;
+        if (unbalanced_ratio(sim) <= ratio) break;
+    }
+    return steps;
+}
+
 /// Steps 2–4 of docs/genesis.md in vessel v: the cloud, its packing and the radius scaling to the material
-/// pressure. Returns the packing pressure and the radius factor.
-std::pair<double, double> pack(Simulation& sim, const GenesisSpec& s, const VesselSpec& v, const GenesisProgress& say) {
+/// pressure, with boundaries; from a saved state when control.resume holds one. Returns the packing
+/// pressure and the radius factor.
+std::pair<double, double> pack(Simulation& sim, const GenesisSpec& s, const VesselSpec& v, const GenesisProgress& say,
+                               const GenesisControl& control, double& earlier_s) {
     std::vector<BallSpec> balls = cloud(s, v);
     sort_spatially(balls);  // memory order follows space: the packing steps run much faster
     for (const BallSpec& b : balls) sim.balls().add(b);
-    say("cloud", std::to_string(sim.balls().size()) + " balls at porosity " + fmt("%.3f", s.cloud_porosity));
     for (const Wall& w : vessel_walls(v)) sim.add_wall(w);
+    // A resumed packing: the same cloud and vessel, then the saved state over them.
+    std::optional<PackPosition> from;
+    if (control.resume) {
+        from = restore_pack_state(*control.resume, sim, earlier_s);
+        say("resume", std::string("from a checkpoint at step ") + std::to_string(sim.step_count()) + " (" +
+                          phase_name(from->phase) + (from->phase >= PackPhase::Scale ? ", iteration " + std::to_string(from->iteration) : "") + ")");
+    } else {
+        say("cloud", std::to_string(sim.balls().size()) + " balls at porosity " + fmt("%.3f", s.cloud_porosity));
+    }
+    Boundaries b(sim, control, earlier_s);
+    const PackPhase start = from ? from->phase : PackPhase::Packing;
+    double scale = from ? from->scale : 1.0;
 
     // Packing: velocities zeroed every few steps until the largest overlap is a quarter diameter.
-    sim.run(1);  // builds the neighbour list the overlap measure reads
-    zero_velocities(sim);
-    std::uint64_t steps = 1;
-    double worst = max_relative_overlap(sim);
-    while (worst > 0.25 && steps < 400000) {
-        for (int k = 0; k < 10; ++k) {
-            sim.run(10);
+    if (start == PackPhase::Packing) {
+        std::uint64_t steps = 1;
+        if (from) {
+            steps = from->steps;
+        } else {
+            sim.run(1);  // builds the neighbour list the overlap measure reads
             zero_velocities(sim);
         }
-        steps += 100;
-        worst = max_relative_overlap(sim);
+        double worst = max_relative_overlap(sim);
+        while (worst > 0.25 && steps < 400000) {
+            b.at({PackPhase::Packing, 0, steps, scale});
+            for (int k = 0; k < 10; ++k) {
+                sim.run(10);
+                zero_velocities(sim);
+            }
+            steps += 100;
+            worst = max_relative_overlap(sim);
+        }
+        say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
     }
-    say("packing", fmt("largest overlap %.3f d after %.0f steps", worst, static_cast<double>(steps)));
     // A short relaxation only: the scaling below relaxes between its steps anyway.
-    steps = relax(sim, 1e-2, 3000);
-    say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
-                     static_cast<double>(steps), vessel_pressure(sim, v)));
+    if (start <= PackPhase::Relax) {
+        const std::uint64_t steps =
+            relax_at(sim, 1e-2, 3000, b, {PackPhase::Relax, 0, start == PackPhase::Relax ? from->steps : 0, scale});
+        say("relax", fmt("unbalanced ratio %.2e after %.0f steps, pressure %.4g Pa", unbalanced_ratio(sim),
+                         static_cast<double>(steps), vessel_pressure(sim, v)));
+    }
 
-    // Radius scaling: one common factor, Newton steps on the mean overlap, until P = P_m within 1 %.
-    double scale = 1.0;
+    // Radius scaling: one common factor, Newton steps on the mean overlap, until P = P_m within 1 %. An
+    // iteration resumed in its relaxation has made its decision and scaled already: it relaxes on.
     double pressure = vessel_pressure(sim, v);
-    for (int iteration = 0; iteration < 200; ++iteration) {
-        const bool close = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
-        if (close) {
+    const bool resumed_in_scaling = start >= PackPhase::Scale;
+    for (std::uint32_t iteration = resumed_in_scaling ? from->iteration : 0; iteration < 200; ++iteration) {
+        const bool resumed_here = resumed_in_scaling && iteration == from->iteration;
+        bool settle = resumed_here && from->phase == PackPhase::Settle;
+        if (!resumed_here) {
             // At the target: settle fully without scaling, then look again (settling lowers P a little).
-            if (unbalanced_ratio(sim) <= s.equilibrium_ratio) break;
-            relax(sim, s.equilibrium_ratio, 10000);
-            pressure = vessel_pressure(sim, v);
-            say("settle", fmt("pressure %.5g Pa, unbalanced ratio %.2e", pressure, unbalanced_ratio(sim)));
-            continue;
+            settle = std::abs(pressure / s.material_pressure_pa - 1.0) <= s.pressure_tolerance;
+            if (settle && unbalanced_ratio(sim) <= s.equilibrium_ratio) break;
         }
-        const auto [overlap, length] = mean_overlap(sim);
-        double factor = 1.0005;
-        if (pressure > 0.0 && overlap > 0.0) {
-            const double target = overlap * s.material_pressure_pa / pressure;
-            factor = 1.0 - (overlap - target) / length;
+        if (!settle && !resumed_here) {
+            const auto [overlap, length] = mean_overlap(sim);
+            double factor = 1.0005;
+            if (pressure > 0.0 && overlap > 0.0) {
+                const double target = overlap * s.material_pressure_pa / pressure;
+                factor = 1.0 - (overlap - target) / length;
+            }
+            factor = std::clamp(factor, 0.97, 1.03);
+            scale *= factor;
+            BallStore& balls_now = sim.balls();
+            for (std::size_t i = 0; i < balls_now.size(); ++i) balls_now.set_radius(i, balls_now.radius[i] * factor);
+            sim.invalidate_neighbours();
         }
-        factor = std::clamp(factor, 0.97, 1.03);
-        scale *= factor;
-        BallStore& b = sim.balls();
-        for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
-        sim.invalidate_neighbours();
-        relax(sim, 1e-2, 5000);
+        const PackPosition at{settle ? PackPhase::Settle : PackPhase::Scale, iteration, resumed_here ? from->steps : 0, scale};
+        relax_at(sim, settle ? s.equilibrium_ratio : 1e-2, settle ? 10000 : 5000, b, at);
         pressure = vessel_pressure(sim, v);
-        say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
-                           s.material_pressure_pa));
+        if (settle)
+            say("settle", fmt("pressure %.5g Pa, unbalanced ratio %.2e", pressure, unbalanced_ratio(sim)));
+        else
+            say("scaling", fmt("radius factor %.6f, pressure %.5g Pa (target %.5g Pa)", scale, pressure,
+                               s.material_pressure_pa));
     }
     return {pressure, scale};
 }
@@ -347,7 +465,9 @@ VesselSpec packing_vessel(const GenesisSpec& s) {
     return box;
 }
 
-Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
+namespace {
+
+Specimen build_specimen(const GenesisSpec& s, const GenesisProgress& progress, const GenesisControl& control) {
     const auto start = Clock::now();
     auto say = [&](const std::string& stage, const std::string& detail) {
         if (progress) progress(stage, detail);
@@ -369,16 +489,18 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
         sim.balls().add(b);
     };
     double out_packing_pressure = 0.0, out_scale = 1.0;
+    double earlier_s = 0.0;  // genesis's wall time before a resumption
     if (imported) {
+        if (control.resume) control.resume->fail("an imported packing has no genesis state to resume");
         for (const auto& row : s.imported) add_listed({row[0], row[1], row[2]}, row[3]);
         say("import", std::to_string(sim.balls().size()) + " balls");
     } else if (!s.vessel.carved) {
-        std::tie(out_packing_pressure, out_scale) = pack(sim, s, s.vessel, say);
+        std::tie(out_packing_pressure, out_scale) = pack(sim, s, s.vessel, say, control, earlier_s);
     } else {
         // Packed in a box round the shape, then carved: the balls whose centres lie inside it, in the box's
         // (spatial) order, numbered anew.
         Simulation box(settings);
-        std::tie(out_packing_pressure, out_scale) = pack(box, s, packing_vessel(s), say);
+        std::tie(out_packing_pressure, out_scale) = pack(box, s, packing_vessel(s), say, control, earlier_s);
         const BallStore& from = box.balls();
         const std::vector<VesselSpec::Plane> planes = s.vessel.facet_planes();
         for (std::size_t i = 0; i < from.size(); ++i)
@@ -437,8 +559,22 @@ Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
     r.unbalanced_ratio = unbalanced_ratio(sim);
     r.steps = sim.step_count();
     r.seed = s.seed;
-    r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    r.wall_time_s = earlier_s + std::chrono::duration<double>(Clock::now() - start).count();
     return out;
+}
+
+}  // namespace
+
+Specimen run_genesis(const GenesisSpec& s, const GenesisProgress& progress) {
+    return *run_genesis(s, progress, GenesisControl{});
+}
+
+std::optional<Specimen> run_genesis(const GenesisSpec& s, const GenesisProgress& progress, const GenesisControl& control) {
+    try {
+        return build_specimen(s, progress, control);
+    } catch (const GenesisStop&) {
+        return std::nullopt;
+    }
 }
 
 void adopt_specimen_bonds(Simulation& sim, const Specimen& s) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -127,5 +128,24 @@ VesselSpec packing_vessel(const GenesisSpec& spec);
 
 /// Builds the specimen. Deterministic for a given spec (and seed), for any thread count.
 Specimen run_genesis(const GenesisSpec& spec, const GenesisProgress& progress = {});
+
+class BinaryWriter;
+class BinaryReader;
+
+/// How a genesis stops and picks up again (docs/genesis.md, "Interrupted genesis"). The packing (steps 2–4,
+/// nearly all of a genesis's time) passes a boundary every 100 steps; there it asks `stop` and, when that
+/// says so or a checkpoint is due, hands its state to `save`. A genesis resumed from a saved state builds
+/// the same specimen, bit for bit, as one that never stopped. Bonding and release (seconds) have no
+/// boundary: a stop asked for then is not seen.
+struct GenesisControl {
+    std::function<bool(std::uint64_t step)> stop;  ///< true: save the state at this boundary and stop
+    std::function<void(const BinaryWriter& state, std::uint64_t step)> save;  ///< keeps a saved state
+    double checkpoint_every_s = 0.0;  ///< > 0: also save this often [s of wall time], at the next boundary
+    BinaryReader* resume = nullptr;   ///< a state `save` was given, of this same spec, to continue from
+};
+
+/// run_genesis under control: the specimen, or none when control.stop stopped it (its state saved first).
+/// A state that does not fit the spec is refused with InputError (the reader's file and the reason).
+std::optional<Specimen> run_genesis(const GenesisSpec& spec, const GenesisProgress& progress, const GenesisControl& control);
 
 }  // namespace crushlab

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 
+#include "core/binary_archive.hpp"
 #include "core/error.hpp"
 #include "io/run_directory.hpp"
 #include "io/specimen_file.hpp"
@@ -87,8 +89,79 @@ std::string cached_specimen_path(const GenesisSpec& spec, const std::string& ove
     return (std::filesystem::path(cache_directory(override_dir)) / "specimens" / (genesis_key(spec) + ".clb")).string();
 }
 
+std::string genesis_checkpoint_path(const GenesisSpec& spec, const std::string& override_dir) {
+    return (std::filesystem::path(cache_directory(override_dir)) / "specimens" / (genesis_key(spec) + ".genesis.clc")).string();
+}
+
+namespace {
+
+constexpr char kGenesisMagic[8] = {'C', 'R', 'U', 'S', 'H', 'G', 'E', 'N'};
+constexpr std::uint32_t kGenesisCheckpointVersion = 1;
+
+std::uint64_t inputs_hash(const GenesisSpec& spec) {
+    const std::string text = genesis_inputs_text(spec);
+    return fnv1a(text.data(), text.size());
+}
+
+}  // namespace
+
+Specimen build_specimen_file(const GenesisSpec& spec, const std::string& specimen_path, const std::string& checkpoint_path,
+                             const GenesisProgress& progress, const GenesisCheckpoints& c) {
+    namespace fs = std::filesystem;
+    const std::uint64_t hash = inputs_hash(spec);
+    auto say = [&](const std::string& stage, const std::string& detail) {
+        if (progress) progress(stage, detail);
+    };
+    GenesisControl control;
+    control.stop = c.stop;
+    control.checkpoint_every_s = c.every_s;
+    std::uint64_t saved_at = 0;
+    control.save = [&](const BinaryWriter& state, std::uint64_t step) {
+        BinaryWriter w;
+        w.put(hash);
+        w.bytes += state.bytes;
+        if (fs::path(checkpoint_path).has_parent_path()) make_run_directory(fs::path(checkpoint_path).parent_path().string());
+        write_file_atomic(checkpoint_path, seal(kGenesisMagic, kGenesisCheckpointVersion, w.bytes));
+        saved_at = step;
+    };
+    // A checkpoint of this genesis: continue from it; anything else there is set aside for a fresh start.
+    std::string bytes;
+    std::optional<BinaryReader> reader;
+    if (fs::exists(checkpoint_path)) {
+        try {
+            bytes = read_file(checkpoint_path);
+            std::uint32_t version = 0;
+            reader.emplace(open_sealed(bytes, kGenesisMagic, kGenesisCheckpointVersion, kGenesisCheckpointVersion,
+                                       checkpoint_path, "is not a valid genesis checkpoint", version));
+            if (reader->get<std::uint64_t>() != hash) reader->fail("it holds the genesis of another specimen");
+            // The simulation state in it is this build's own (Simulation::save_state): the current format.
+            reader->set_format_version(0);
+            control.resume = &*reader;
+        } catch (const InputError& e) {
+            say("restart", std::string("genesis checkpoint not used, the genesis starts afresh: ") + e.what());
+            reader.reset();
+        }
+    }
+    std::optional<Specimen> s;
+    try {
+        s = run_genesis(spec, progress, control);
+    } catch (const InputError& e) {
+        if (!control.resume) throw;
+        // The checkpoint fitted the spec's key but not its genesis (its simulation state): start afresh.
+        say("restart", std::string("genesis checkpoint not used, the genesis starts afresh: ") + e.what());
+        control.resume = nullptr;
+        s = run_genesis(spec, progress, control);
+    }
+    if (!s) throw GenesisInterrupted(saved_at, checkpoint_path);
+    if (fs::path(specimen_path).has_parent_path()) make_run_directory(fs::path(specimen_path).parent_path().string());
+    write_specimen(specimen_path, *s);
+    std::error_code ec;
+    fs::remove(checkpoint_path, ec);  // the specimen is written: the checkpoint has done its work
+    return std::move(*s);
+}
+
 Specimen obtain_specimen(const GenesisSpec& spec, const std::string& override_dir, const GenesisProgress& progress,
-                         bool& from_cache) {
+                         bool& from_cache, const GenesisCheckpoints& checkpoints) {
     const std::string path = cached_specimen_path(spec, override_dir);
     from_cache = false;
     if (std::filesystem::exists(path)) {
@@ -100,10 +173,7 @@ Specimen obtain_specimen(const GenesisSpec& spec, const std::string& override_di
             if (progress) progress("cache", std::string("damaged entry rebuilt: ") + e.what());
         }
     }
-    Specimen s = run_genesis(spec, progress);
-    make_run_directory(std::filesystem::path(path).parent_path().string());
-    write_specimen(path, s);
-    return s;
+    return build_specimen_file(spec, path, genesis_checkpoint_path(spec, override_dir), progress, checkpoints);
 }
 
 }  // namespace crushlab

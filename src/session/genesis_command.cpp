@@ -1,12 +1,14 @@
 #include "session/genesis_command.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
+#include "session/checkpoint.hpp"
 #include "session/progress.hpp"
 #include "core/parallel.hpp"
 #include "core/error.hpp"
@@ -55,7 +57,13 @@ void set_genesis_seed(GenesisSpec& spec, std::uint64_t seed) {
     spec.flat_joint.seed = seed;
 }
 
-void genesis_command(const GenesisOptions& o) {
+std::string genesis_checkpoint_beside(const std::string& specimen_path) {
+    std::filesystem::path p(specimen_path);
+    p.replace_extension(".genesis.clc");
+    return p.string();
+}
+
+int genesis_command(const GenesisOptions& o) {
     // A lab-test case builds the specimen of its [genesis] (what `calibrate --executor slurm` submits).
     const std::string text = read_file(o.case_path);
     GenesisSpec spec;
@@ -76,16 +84,36 @@ void genesis_command(const GenesisOptions& o) {
         std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
     };
     bool from_cache = false;
-    const Specimen s = o.cache_dir.empty() ? run_genesis(spec, say) : obtain_specimen(spec, o.cache_dir, say, from_cache);
+    SignalGuard signals;
+    GenesisCheckpoints checkpoints;
+    checkpoints.stop = [&](std::uint64_t step) {
+        return SignalGuard::pending() != 0 || (o.stop_at_step > 0 && step >= o.stop_at_step);
+    };
+    checkpoints.every_s = o.checkpoint_every_s;
+    Specimen s;
+    try {
+        if (o.cache_dir.empty()) {
+            s = build_specimen_file(spec, o.out_path, genesis_checkpoint_beside(o.out_path), say, checkpoints);
+        } else {
+            s = obtain_specimen(spec, o.cache_dir, say, from_cache, checkpoints);
+            const std::filesystem::path out(o.out_path);
+            if (out.has_parent_path()) make_run_directory(out.parent_path().string());
+            write_specimen(o.out_path, s);
+        }
+    } catch (const GenesisInterrupted& e) {
+        const int sig = SignalGuard::pending();
+        std::fprintf(stderr, "\ncrushlab: %s (%s). The same command continues it:\n  crushlab genesis %s --out %s%s%s\n",
+                     e.what(), sig == 0 ? "--stop-at-step" : sig == SIGINT ? "SIGINT" : "SIGTERM", o.case_path.c_str(),
+                     o.out_path.c_str(), o.cache_dir.empty() ? "" : " --cache ", o.cache_dir.c_str());
+        return sig == 0 ? 0 : 128 + sig;
+    }
     if (from_cache) std::fprintf(stderr, "  from the specimen cache: %s\n", cached_specimen_path(spec, o.cache_dir).c_str());
-    const std::filesystem::path out(o.out_path);
-    if (out.has_parent_path()) make_run_directory(out.parent_path().string());
-    write_specimen(o.out_path, s);
-    std::filesystem::path report = out;
+    std::filesystem::path report(o.out_path);
     report.replace_extension(".genesis.json");
     write_file_atomic(report.string(), report_json(s).dump(2) + "\n");
     print_report(s);
     std::fprintf(stderr, "wrote %s and %s\n", o.out_path.c_str(), report.string().c_str());
+    return 0;
 }
 
 void info_command(const std::string& path, bool json) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "session/checkpoint.hpp"
 #include "session/run_analysis.hpp"
 #include "session/run_session.hpp"
 #include "session/run_streams.hpp"
@@ -37,11 +38,26 @@ Specimen lab_specimen(const LabCase& c, const std::string& cache_dir, bool progr
     bool from_cache = false;
     if (progress && !std::filesystem::exists(path))
         std::fprintf(stderr, "building the specimen (genesis; cached afterwards as %s)\n", path.c_str());
-    Specimen s = obtain_specimen(*c.genesis, cache_dir, [&](const std::string& stage, const std::string& detail) {
-        if (!progress) return;
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
-    }, from_cache);
+    // SIGINT and SIGTERM stop genesis at its next boundary, its checkpoint kept beside the cache entry: the
+    // same case run again (or resumed) continues it (docs/genesis.md, "Interrupted genesis").
+    SignalGuard signals;
+    GenesisCheckpoints checkpoints;
+    checkpoints.stop = [](std::uint64_t) { return SignalGuard::pending() != 0; };
+    checkpoints.every_s = c.checkpoint_every_s;
+    Specimen s;
+    try {
+        s = obtain_specimen(*c.genesis, cache_dir, [&](const std::string& stage, const std::string& detail) {
+            if (!progress) return;
+            const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::fprintf(stderr, "  [%s] %-8s %s\n", format_duration(t).c_str(), stage.c_str(), detail.c_str());
+        }, from_cache, checkpoints);
+    } catch (const GenesisInterrupted& e) {
+        throw RunInterrupted(SignalGuard::pending(), e.step, "genesis interrupted at step " + std::to_string(e.step),
+                             "its checkpoint written (" + e.path + ")");
+    }
+    // A signal after the packing's last boundary: the specimen is built and cached, the run not begun.
+    if (const int sig = SignalGuard::pending(); sig != 0)
+        throw RunInterrupted(sig, 0, "interrupted before the first step", "the specimen is in the cache (" + path + ")");
     if (progress)
         std::fprintf(stderr, "specimen %s: %zu balls, %zu joints, L/d %.2f (%s)\n", path.c_str(), s.balls.size(),
                      specimen_bond_count(s), s.report.l_over_d, from_cache ? "from the cache" : "built now");

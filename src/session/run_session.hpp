@@ -22,12 +22,15 @@ namespace crushlab {
 /// Thrown between steps after a SIGINT or SIGTERM, once the checkpoint and an "interrupted" summary.json
 /// are written; the command line turns it into exit status 128 + signal. Signal 0: the run reached the
 /// step it was asked to stop at (SessionSpec::stop_at_step; a "stopped" summary), exit status 0.
+/// `what` and `kept` say what stopped and what was kept where the defaults ("interrupted at step N",
+/// "checkpoint written") would not (a genesis).
 struct RunInterrupted : std::runtime_error {
-    RunInterrupted(int sig, std::uint64_t at_step)
-        : std::runtime_error((sig == 0 ? "stopped at step " : "interrupted at step ") + std::to_string(at_step)),
-          signal(sig), step(at_step) {}
+    RunInterrupted(int sig, std::uint64_t at_step, const std::string& what = "", std::string what_was_kept = "checkpoint written")
+        : std::runtime_error(what.empty() ? (sig == 0 ? "stopped at step " : "interrupted at step ") + std::to_string(at_step) : what),
+          signal(sig), step(at_step), kept(std::move(what_was_kept)) {}
     int signal;
     std::uint64_t step;
+    std::string kept;
 };
 
 /// Thrown by a run when the physics went wrong (LabTest::fault); "failed" summary.json written. The
