@@ -21,6 +21,7 @@
 #include "io/run_directory.hpp"
 #include "io/specimen_cache.hpp"
 #include "io/specimen_file.hpp"
+#include "support/paper_material.hpp"
 
 namespace crushlab {
 namespace {
@@ -30,13 +31,7 @@ GenesisSpec small_sphere(double diameter_m = 0.010, std::uint64_t seed = 1) {
     s.vessel.shape = VesselSpec::Shape::Sphere;
     s.vessel.diameter_m = diameter_m;
     s.seed = seed;
-    s.flat_joint.effective_modulus_pa = 8e9;
-    s.flat_joint.stiffness_ratio = 3.0;
-    s.flat_joint.friction = 0.577;
-    s.flat_joint.bond_tensile_strength_pa = 4e6;
-    s.flat_joint.bond_cohesion_pa = 23e6;
-    s.flat_joint.bond_friction_angle_deg = 30;
-    s.flat_joint.installation_gap_m = 2e-4;
+    s.flat_joint = test::paper_flat_joint();
     s.flat_joint.seed = seed;
     return s;
 }
