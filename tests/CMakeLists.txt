@@ -30,6 +30,7 @@ add_executable(crushlab_tests
   verification/parallel_bond_engine_test.cpp
   io/case_file_test.cpp
   io/cli_test.cpp
+  io/cli_genesis_test.cpp
   io/lab_case_test.cpp
   io/checkpoint_test.cpp
   io/crack_log_test.cpp

@@ -255,14 +255,12 @@ def plot(rows, path):
     xk, xs, xl, yk, ys, yl = CURVE[test]
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
     for r in sorted(rows, key=lambda x: (-x["speed"], x["seed"] or 0)):
-        history = os.path.join(r["dir"], "history.csv")
-        if not os.path.isfile(history):
+        c = history_columns(r["dir"], [xk, yk])
+        if c is None:
             print("speed_study.py: %s has no history.csv: left out of the picture" % r["dir"], file=sys.stderr)
             continue
-        with open(history) as h:
-            data = list(csv.DictReader(h))
-        x = [float(d[xk]) * xs for d in data]
-        y = [float(d[yk]) / ys for d in data]
+        x = [v * xs for v in c[xk]]
+        y = [v / ys for v in c[yk]]
         label = "%g m/s" % r["speed"] + ("" if r["seed"] is None else ", seed %s" % r["seed"])
         line, = ax.plot(x, y, lw=1.2, label=label)
         k = max(range(len(y)), key=y.__getitem__)
