@@ -410,21 +410,27 @@ void Simulation::gather_forces() {
         if (i + 1 >= adjacency.offsets.size()) return;
         const std::uint32_t* entries = adjacency.entries.data();
         const std::size_t entry_count = adjacency.entries.size();
-        for (std::uint32_t e = adjacency.offsets[i]; e < adjacency.offsets[i + 1]; ++e) {
+        const auto prefetch = [&](std::uint32_t e) {
             if (e + kGatherPrefetchEntries < entry_count) {
                 const std::uint32_t ahead = entries[e + kGatherPrefetchEntries] >> 1;
                 __builtin_prefetch(&force[ahead]);
                 __builtin_prefetch(&moment2[ahead]);
             }
-            const std::uint32_t entry = entries[e];
-            const std::uint32_t k = entry >> 1;
-            if (entry & 1u) {
-                f += force[k];
-                m += moment2[k];
-            } else {
-                f -= force[k];
-                m -= moment2[k] + cross(balls_.position[ball2[k]] - balls_.position[i], force[k]);
-            }
+        };
+        // The ball's pairs as their second ball, then as their first (Adjacency::firsts): the entries'
+        // order, without a branch on the side (where a ball's list changes side is a coin toss).
+        const std::uint32_t split = adjacency.firsts[i], end = adjacency.offsets[i + 1];
+        for (std::uint32_t e = adjacency.offsets[i]; e < split; ++e) {
+            prefetch(e);
+            const std::uint32_t k = entries[e] >> 1;
+            f += force[k];
+            m += moment2[k];
+        }
+        for (std::uint32_t e = split; e < end; ++e) {
+            prefetch(e);
+            const std::uint32_t k = entries[e] >> 1;
+            f -= force[k];
+            m -= moment2[k] + cross(balls_.position[ball2[k]] - balls_.position[i], force[k]);
         }
     };
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
@@ -576,9 +582,10 @@ std::size_t Simulation::memory_bytes() const {
     total += bytes(adjacency_.offsets) + bytes(adjacency_.entries) + bytes(wall_adjacency_.offsets) +
              bytes(wall_adjacency_.entries) + bytes(reference_positions_) + bytes(ball_records_);
     total += joints_.memory_bytes() + bytes(joint_adjacency_.offsets) + bytes(joint_adjacency_.entries) +
-             bytes(joint_delete_) + bytes(parked_pairs_);
+             bytes(joint_adjacency_.firsts) + bytes(joint_delete_) + bytes(parked_pairs_);
     total += bytes(bonds_.ball1) + bytes(bonds_.ball2) + bytes(bonds_.bond) + bytes(bonds_.force) +
-             bytes(bonds_.moment2) + bytes(bond_adjacency_.offsets) + bytes(bond_adjacency_.entries);
+             bytes(bonds_.moment2) + bytes(bond_adjacency_.offsets) + bytes(bond_adjacency_.entries) +
+             bytes(bond_adjacency_.firsts);
     return total;
 }
 

@@ -138,6 +138,7 @@ void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::ve
 void Adjacency::build(const BallContacts& c, std::size_t ball_count) { build(c.ball1, c.ball2, ball_count); }
 
 void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& added, std::size_t ball_count) {
+    firsts.clear();  // kept by the two-array build only
     if (added.empty()) return;
     // The old index of every contact after the j-th added one went up by j + 1: old index o is now
     // o + (the number of added contacts whose old insertion point added[j] − j is at or below o).
@@ -198,6 +199,12 @@ void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector
         const auto idx = static_cast<std::uint32_t>(k);
         entries[fill[first[k]]++] = idx << 1;
         entries[fill[second[k]]++] = (idx << 1) | 1u;
+    }
+    firsts.resize(ball_count);
+    for (std::size_t i = 0; i < ball_count; ++i) {
+        std::uint32_t e = offsets[i];
+        while (e < offsets[i + 1] && (entries[e] & 1u)) ++e;
+        firsts[i] = e;
     }
 }
 

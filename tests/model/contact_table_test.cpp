@@ -97,5 +97,49 @@ TEST(Adjacency, InsertGivesTheAdjacencyABuildWouldGive) {
     }
 }
 
+TEST(Adjacency, FirstsSplitEachBallsEntriesIntoItsSecondAndFirstSides) {
+    Rng rng(5);
+    for (int trial = 0; trial < 200; ++trial) {
+        SCOPED_TRACE(trial);
+        // Ball indices with shuffled ids; random pairs in (id1, id2) order as two index arrays (as the joint
+        // table holds them), some of them left out.
+        const std::size_t balls = 2 + static_cast<std::size_t>(rng.uniform(0, 40));
+        std::vector<std::uint64_t> ids(balls);
+        for (std::size_t i = 0; i < balls; ++i) ids[i] = 500 + 3 * i;
+        for (std::size_t i = balls; i-- > 1;) std::swap(ids[i], ids[static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(i + 1))) % (i + 1)]);
+        std::set<std::pair<std::uint64_t, std::uint64_t>> keys;
+        const int count = static_cast<int>(rng.uniform(0, 150));
+        for (int k = 0; k < count; ++k) {
+            const auto a = static_cast<std::uint32_t>(rng.uniform(0.0, static_cast<double>(balls))) % balls;
+            const auto b = static_cast<std::uint32_t>(rng.uniform(0.0, static_cast<double>(balls))) % balls;
+            if (a != b) keys.insert({std::min(ids[a], ids[b]), std::max(ids[a], ids[b])});
+        }
+        std::vector<std::uint32_t> first, second;
+        std::vector<std::uint8_t> keep;
+        for (const auto& [x, y] : keys) {
+            first.push_back(static_cast<std::uint32_t>(std::find(ids.begin(), ids.end(), x) - ids.begin()));
+            second.push_back(static_cast<std::uint32_t>(std::find(ids.begin(), ids.end(), y) - ids.begin()));
+            keep.push_back(rng.uniform(0.0, 1.0) < 0.8 ? 1 : 0);
+        }
+        Adjacency a;
+        a.build(first, second, balls, keep.data());
+        ASSERT_EQ(a.firsts.size(), balls);
+        for (std::size_t i = 0; i < balls; ++i) {
+            // Counted from the pairs themselves: the kept ones with this ball second.
+            std::uint32_t as_second = 0, as_first = 0;
+            for (std::size_t k = 0; k < first.size(); ++k) {
+                as_second += keep[k] && second[k] == i;
+                as_first += keep[k] && first[k] == i;
+            }
+            EXPECT_EQ(a.firsts[i], a.offsets[i] + as_second);
+            EXPECT_EQ(a.offsets[i + 1], a.firsts[i] + as_first);
+            for (std::uint32_t e = a.offsets[i]; e < a.offsets[i + 1]; ++e) {
+                const std::uint32_t k = a.entries[e] >> 1;
+                EXPECT_EQ(e < a.firsts[i] ? second[k] : first[k], i);
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace crushlab
