@@ -174,28 +174,33 @@ void Simulation::compute_joint_forces(double dt) {
             // and the rest take the reference path. Each joint's result is its own, and the slip energies are
             // summed in joint order, so the grouping (fixed by the block, not by the thread count) changes
             // no bits.
+            // A queue's count is of another type than its lanes, so that a lane's store cannot be taken to
+            // change it, and the block's kernel counts are summed into its parts once: counts kept in
+            // memory and updated joint by joint made a chain of stores and reloads.
             struct Queue {
                 std::uint32_t lanes[kJointLanes];
-                int queued = 0;
+                std::size_t queued = 0;
             } intact, unbonded;
             std::uint8_t remove[kJointLanes];
             double lane_slip[kJointLanes];
+            std::uint64_t kernel_steps = 0, unbonded_steps = 0;
             auto flush = [&](Queue& q, bool with_unbonded) {
-                const std::uint32_t back = flat_joint_intact_steps(joints_, q.lanes, q.queued, view, dt, joint_params_,
+                const int count = static_cast<int>(q.queued);
+                const std::uint32_t back = flat_joint_intact_steps(joints_, q.lanes, count, view, dt, joint_params_,
                                                                    with_unbonded, remove, lane_slip);
-                for (int l = 0; l < q.queued; ++l) {
+                int taken = 0;
+                for (int l = 0; l < count; ++l) {
                     const std::uint32_t k = q.lanes[l];
                     if (back & (1u << l)) {
                         add_slip(k, reference_step(k));
                         continue;
                     }
                     joint_delete_[k] = remove[l];
-                    ++intact_parts[block];
-                    if (with_unbonded) {
-                        add_slip(k, lane_slip[l]);
-                        ++unbonded_parts[block];
-                    }
+                    ++taken;
+                    if (with_unbonded) add_slip(k, lane_slip[l]);
                 }
+                kernel_steps += static_cast<std::uint64_t>(taken);
+                if (with_unbonded) unbonded_steps += static_cast<std::uint64_t>(taken);
                 q.queued = 0;
             };
             const double* records = ball_records_.data();
@@ -232,15 +237,23 @@ void Simulation::compute_joint_forces(double dt) {
                 if (!active[k]) continue;
                 if (intact_kernel) {
                     const bool whole = bonded[k] == elements;
-                    Queue& q = whole ? intact : unbonded;
-                    q.lanes[q.queued++] = static_cast<std::uint32_t>(k);
-                    if (q.queued == kJointLanes) flush(q, !whole);
+                    // A branch for each queue rather than a reference to either: each count then stays
+                    // in a register.
+                    if (whole) {
+                        intact.lanes[intact.queued++] = static_cast<std::uint32_t>(k);
+                        if (intact.queued == static_cast<std::size_t>(kJointLanes)) flush(intact, false);
+                    } else {
+                        unbonded.lanes[unbonded.queued++] = static_cast<std::uint32_t>(k);
+                        if (unbonded.queued == static_cast<std::size_t>(kJointLanes)) flush(unbonded, true);
+                    }
                     continue;
                 }
                 add_slip(k, reference_step(k));
             }
             if (intact.queued > 0) flush(intact, false);
             if (unbonded.queued > 0) flush(unbonded, true);
+            intact_parts[block] = kernel_steps;
+            unbonded_parts[block] = unbonded_steps;
             std::sort(slip_terms.begin(), slip_terms.end());
             double block_slip = 0.0;
             for (const auto& term : slip_terms) block_slip += term.second;
