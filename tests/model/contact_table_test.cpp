@@ -53,6 +53,14 @@ TEST(BallContacts, InsertMergesInIdOrderAndKeepsEveryEntrysState) {
     EXPECT_EQ(rebuilt.ball2, c.ball2);
 }
 
+// Ids first, first + step, ... dealt to the balls in a random order (Fisher–Yates).
+std::vector<std::uint64_t> shuffled_ids(Rng& rng, std::size_t balls, std::uint64_t first, std::uint64_t step) {
+    std::vector<std::uint64_t> ids(balls);
+    for (std::size_t i = 0; i < balls; ++i) ids[i] = first + step * i;
+    for (std::size_t i = balls; i-- > 1;) std::swap(ids[i], ids[static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(i + 1))) % (i + 1)]);
+    return ids;
+}
+
 TEST(Adjacency, InsertGivesTheAdjacencyABuildWouldGive) {
     Rng rng(11);
     for (int trial = 0; trial < 200; ++trial) {
@@ -60,9 +68,7 @@ TEST(Adjacency, InsertGivesTheAdjacencyABuildWouldGive) {
         // Balls with shuffled ids, random pairs, and random pairs to add (some already present, some at the
         // ends of the table, some on balls with no contact yet).
         const std::size_t balls = 2 + static_cast<std::size_t>(rng.uniform(0, 60));
-        std::vector<std::uint64_t> ids(balls);
-        for (std::size_t i = 0; i < balls; ++i) ids[i] = 1000 + 7 * i;
-        for (std::size_t i = balls; i-- > 1;) std::swap(ids[i], ids[static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(i + 1))) % (i + 1)]);
+        const std::vector<std::uint64_t> ids = shuffled_ids(rng, balls, 1000, 7);
         auto random_pairs = [&](int count) {
             std::set<std::pair<std::uint64_t, std::uint64_t>> keys;
             for (int k = 0; k < count; ++k) {
@@ -104,9 +110,7 @@ TEST(Adjacency, FirstsSplitEachBallsEntriesIntoItsSecondAndFirstSides) {
         // Ball indices with shuffled ids; random pairs in (id1, id2) order as two index arrays (as the joint
         // table holds them), some of them left out.
         const std::size_t balls = 2 + static_cast<std::size_t>(rng.uniform(0, 40));
-        std::vector<std::uint64_t> ids(balls);
-        for (std::size_t i = 0; i < balls; ++i) ids[i] = 500 + 3 * i;
-        for (std::size_t i = balls; i-- > 1;) std::swap(ids[i], ids[static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(i + 1))) % (i + 1)]);
+        const std::vector<std::uint64_t> ids = shuffled_ids(rng, balls, 500, 3);
         std::set<std::pair<std::uint64_t, std::uint64_t>> keys;
         const int count = static_cast<int>(rng.uniform(0, 150));
         for (int k = 0; k < count; ++k) {

@@ -226,3 +226,65 @@ def test_speed_study_refuses_runs_it_cannot_read(tmp_path):
     json.dump({"test": "ucs", "closing_speed_m_per_s": 0.1}, open(b / "summary.json", "w"))
     r = subprocess.run([sys.executable, SPEED_STUDY, "--runs", str(b)], capture_output=True, text=True)
     assert r.returncode == 2 and '"force_imbalance_to_peak" is missing' in r.stderr
+
+
+def test_wall_layer_profiles_the_joints_and_the_packing_by_depth_below_the_side(tmp_path):
+    run = tmp_path / "run"
+    (run / "snapshots").mkdir(parents=True)
+    r = 0.25e-3
+    # A cylinder of radius 10 mm (a ring of balls whose surfaces touch it, centres 0.25 mm below the side),
+    # 30 mm high (two balls on the axis at the ends, left out by the 5 mm end slices), and a core of balls
+    # within 3 mm of the axis. Joints: the ring's balls in pairs (1 each), the core's in a cycle (2 each).
+    ring = [(9.75e-3 * math.cos(2 * math.pi * k / 40), 9.75e-3 * math.sin(2 * math.pi * k / 40), -8e-3 + 16e-3 * k / 39, r)
+            for k in range(40)]
+    core = [(3e-3 * math.cos(2 * math.pi * k / 30), 3e-3 * math.sin(2 * math.pi * k / 30), -8e-3 + 16e-3 * k / 29, r)
+            for k in range(30)]
+    ends = [(0.0, 0.0, -15e-3 + r, r), (0.0, 0.0, 15e-3 - r, r)]
+    balls = ring + core + ends
+    with open(run / "snapshots" / "balls_initial.csv", "w") as f:
+        f.write("id,x_m,y_m,z_m,radius_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,mass_kg\n")
+        f.write("".join("%d,%r,%r,%r,%r,0,0,0,1\n" % ((k + 1,) + b) for k, b in enumerate(balls)))
+    pairs = [(1 + 2 * k, 2 + 2 * k) for k in range(20)]
+    pairs += [(41 + k, 41 + (k + 1) % 30) for k in range(30)]
+    with open(run / "snapshots" / "joints_final.csv", "w") as f:
+        f.write("ball1_id,ball2_id,bonded_elements,elements,active\n")
+        f.write("".join("%d,%d,3,3,1\n" % (min(p), max(p)) for p in pairs))
+    out = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "wall_layer.py"), "--bin", "0.5", "--core", "5",
+                          str(run)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0] == "%s: radius 10.00 mm, slice 20.0 mm high" % run
+    first = lines[4].split("|")
+    core_row = [l for l in lines if l.startswith("| core")][0].split("|")
+    assert first[1].strip() == "0.00–0.50 mm" and first[2].strip() == "40" and first[3].strip() == "1.00"
+    assert core_row[2].strip() == "30" and core_row[3].strip() == "2.00"
+    height, ball = 20e-3, 4.0 / 3.0 * math.pi * r ** 3
+    outer_annulus = math.pi * (10e-3 ** 2 - 9.5e-3 ** 2) * height
+    core_volume = math.pi * 5e-3 ** 2 * height
+    assert first[4].strip() == "%.3f" % (40 * ball / outer_annulus)
+    ratio = (20 / outer_annulus) / (30 / core_volume)  # joints per volume: 20 in the ring, 30 in the core
+    assert first[5].strip() == "%.3f" % ratio
+    # The nine empty bins between count zero; the core's share counts 1.
+    share_ring = (10e-3 ** 2 - 9.5e-3 ** 2) / 10e-3 ** 2
+    share_core = 5e-3 ** 2 / 10e-3 ** 2
+    layer = 1.0 - share_core
+    short = 1.0 - (share_ring * ratio + share_core)
+    assert out.stdout.rstrip().splitlines()[-1] == ("layer within 5.0 mm of the side: %.1f %% of the cross-section; bonded cross-section %.1f %% "
+                         "below a core-packed one" % (100 * layer, 100 * short))
+
+
+def test_wall_layer_shares_the_axial_load_across_mid_height_by_the_joints_depth():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("wall_layer", os.path.join(SOURCE, "tools", "wall_layer.py"))
+    wall_layer = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(wall_layer)
+    r = 0.3e-3
+    positions = [(9.7e-3, 0.0, -r, r), (9.7e-3, 0.0, r, r),  # a joint 0.3 mm below the side, across z = 0
+                 (0.0, 0.0, r, r), (0.0, 0.0, -r, r),        # one on the axis, its first ball the upper one
+                 (0.0, 5e-3, r, r), (0.0, 5e-3, 3 * r, r)]   # one above the plane
+    joints = [(0, 1, (0.0, 0.0, 100.0)), (2, 3, (0.0, 0.0, -300.0)), (4, 5, (0.0, 0.0, 50.0))]
+    rows, total = wall_layer.load_profile(positions, joints, 10e-3, 0.0, 0.5e-3, 5e-3)
+    assert math.isclose(total, 400.0)
+    assert math.isclose(rows[0][2], (10.0 ** 2 - 9.5 ** 2) / 10.0 ** 2) and math.isclose(rows[0][3], 0.25)
+    assert rows[-1][1] is None and math.isclose(rows[-1][2], 0.25) and math.isclose(rows[-1][3], 0.75)
+    assert all(row[3] == 0.0 for row in rows[1:-1])
