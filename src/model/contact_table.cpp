@@ -135,10 +135,13 @@ void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::ve
     energy.assign(n, 0.0);
 }
 
-void Adjacency::build(const BallContacts& c, std::size_t ball_count) { build(c.ball1, c.ball2, ball_count); }
+void Adjacency::build(const BallContacts& c, std::size_t ball_count) {
+    build(c.ball1, c.ball2, ball_count);
+    firsts = {};  // the contacts' gather takes the side from the entries; no split kept
+}
 
 void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& added, std::size_t ball_count) {
-    firsts.clear();  // kept by the two-array build only
+    firsts = {};  // kept by the two-array build only
     if (added.empty()) return;
     // The old index of every contact after the j-th added one went up by j + 1: old index o is now
     // o + (the number of added contacts whose old insertion point added[j] − j is at or below o).

@@ -59,10 +59,10 @@ struct WallContacts {
 struct Adjacency {
     std::vector<std::uint32_t> offsets;
     std::vector<std::uint32_t> entries;
-    /// Set by the build from two index arrays (flat joints, parallel bonds; insert clears it): for ball i,
-    /// entries[offsets[i] .. firsts[i]) are those where it is the second ball, entries[firsts[i] ..
-    /// offsets[i+1]) those where it is the first (the partner-id order puts them so), so that a sum over
-    /// either side needs no test of the low bit.
+    /// Set by the build from two index arrays (flat joints, parallel bonds; the contact builds and insert
+    /// leave it empty): for ball i, entries[offsets[i] .. firsts[i]) are those where it is the second
+    /// ball, entries[firsts[i] .. offsets[i+1]) those where it is the first (the partner-id order puts
+    /// them so), so that a sum over either side needs no test of the low bit.
     std::vector<std::uint32_t> firsts;
     /// Builds it from contacts sorted by the ordered id pair (the order is then the partner-id order).
     void build(const BallContacts& contacts, std::size_t ball_count);
