@@ -57,21 +57,53 @@ def slab_volume(r, centre, lo, hi):
     return math.pi * (cap(b) - cap(a))
 
 
+def contact_point(a, b):
+    """The contact point of two balls (x, y, z, r): on the line of centres, half the gap past a's surface."""
+    (xa, ya, za, ra), (xb, yb, zb, rb) = a, b
+    d = math.dist((xa, ya, za), (xb, yb, zb))
+    t = (ra + 0.5 * (d - ra - rb)) / d
+    return xa + t * (xb - xa), ya + t * (yb - ya), za + t * (zb - za)
+
+
+class Bins:
+    """Depths below the side of a cylinder of this radius, in bins of bin_m down to core_m, then the core."""
+
+    def __init__(self, radius, bin_m, core_m):
+        self.radius, self.bin_m = radius, bin_m
+        self.count = int(round(core_m / bin_m))
+        self.edges = [k * bin_m for k in range(self.count + 1)] + [radius]
+
+    def depth_of(self, x, y):
+        return self.radius - math.hypot(x, y)
+
+    def of(self, x, y):
+        """The bin of the point (x, y) by its depth below the side (the core past the last edge)."""
+        return min(max(int(self.depth_of(x, y) / self.bin_m), 0), self.count)
+
+    def rows(self):
+        """(index, depth from, depth to or None for the core, share of the cross-section)."""
+        for k in range(self.count + 1):
+            outer, inner = self.radius - self.edges[k], self.radius - self.edges[k + 1]
+            yield (k, self.edges[k], self.edges[k + 1] if k < self.count else None,
+                   (outer * outer - inner * inner) / (self.radius * self.radius))
+
+
+def label(lo, hi):
+    return "%.2f–%.2f mm" % (lo * 1e3, hi * 1e3) if hi is not None else "core (> %.2f mm)" % (lo * 1e3)
+
+
 def profile(balls, pairs, bin_m, core_m, end_m):
-    """Rows (depth from, depth to, balls, joints per ball, solid fraction, joints per m^3), the core last
-    (depth to = None), and the cylinder's radius and slice height. A ball is in the bin of its centre's
-    depth (balls, joints per ball); its volume is shared among the bins it spans (solid fraction); a joint
-    is in the bin of its contact point (joints per volume)."""
+    """Rows (depth from, depth to, share of the cross-section, balls, joints per ball, solid fraction,
+    joints per m^3), the core last (depth to = None), and the cylinder's radius and slice height. A ball is
+    in the bin of its centre's depth (balls, joints per ball); its volume is shared among the bins it spans
+    (solid fraction); a joint is in the bin of its contact point (joints per volume)."""
     radius = max(math.hypot(x, y) + r for x, y, z, r in balls.values())
     z_lo = min(z - r for x, y, z, r in balls.values()) + end_m
     z_hi = max(z + r for x, y, z, r in balls.values()) - end_m
     height = z_hi - z_lo
-    bins = int(round(core_m / bin_m))
-    edges = [k * bin_m for k in range(bins + 1)] + [radius]
-    count = [0] * (bins + 1)
-    per_ball = [0] * (bins + 1)
-    volume = [0.0] * (bins + 1)
-    located = [0] * (bins + 1)
+    bins = Bins(radius, bin_m, core_m)
+    n = bins.count + 1
+    count, per_ball, volume, located = [0] * n, [0] * n, [0.0] * n, [0] * n
     joints = {i: 0 for i in balls}
     for i, j in pairs:
         joints[i] += 1
@@ -80,43 +112,28 @@ def profile(balls, pairs, bin_m, core_m, end_m):
     for i, (x, y, z, r) in balls.items():
         if not inside(z):
             continue
-        depth = radius - math.hypot(x, y)
-        k = min(int(depth / bin_m), bins)
+        k = bins.of(x, y)
         count[k] += 1
         per_ball[k] += joints[i]
-        for b in range(bins + 1):
-            volume[b] += slab_volume(r, depth, edges[b], edges[b + 1])
+        depth = bins.depth_of(x, y)
+        for b in range(n):
+            volume[b] += slab_volume(r, depth, bins.edges[b], bins.edges[b + 1])
     for i, j in pairs:
-        xi, yi, zi, ri = balls[i]
-        xj, yj, zj, rj = balls[j]
-        d = math.dist((xi, yi, zi), (xj, yj, zj))
-        t = (ri + 0.5 * (d - ri - rj)) / d  # the contact point, a fraction of the way from ball i to ball j
-        cx, cy, cz = xi + t * (xj - xi), yi + t * (yj - yi), zi + t * (zj - zi)
+        cx, cy, cz = contact_point(balls[i], balls[j])
         if inside(cz):
-            located[min(int((radius - math.hypot(cx, cy)) / bin_m), bins)] += 1
-    rows = []
-    for k in range(bins + 1):
-        outer, inner = radius - edges[k], radius - edges[k + 1]
-        annulus = math.pi * (outer * outer - inner * inner) * height
-        rows.append((edges[k], edges[k + 1] if k < bins else None, count[k], per_ball[k] / count[k] if count[k] else 0.0,
-                     volume[k] / annulus, located[k] / annulus))
+            located[bins.of(cx, cy)] += 1
+    section = math.pi * radius * radius * height
+    rows = [(lo, hi, share, count[k], per_ball[k] / count[k] if count[k] else 0.0, volume[k] / (share * section),
+             located[k] / (share * section)) for k, lo, hi, share in bins.rows()]
     return rows, radius, height
 
 
-def deficit(rows, radius):
-    """The core's area share's complement and the bonded cross-section's deficit (see the module's text)."""
-    core_density = rows[-1][5]
-    total = math.pi * radius * radius
-    kept = 0.0
-    layer = 0.0
-    for lo, hi, n, per_ball, solid, density in rows:
-        outer = radius - lo
-        inner = radius - hi if hi is not None else 0.0
-        share = math.pi * (outer * outer - inner * inner) / total
-        if hi is not None:
-            layer += share
-        kept += share * (density / core_density)
-    return layer, 1.0 - kept
+def deficit(rows):
+    """The share of the cross-section outside the core and the bonded cross-section's deficit (see the
+    module's text)."""
+    core_density = rows[-1][6]
+    layer = sum(row[2] for row in rows if row[1] is not None)
+    return layer, 1.0 - sum(row[2] * row[6] / core_density for row in rows)
 
 
 def load_profile(positions, joints, radius, z_plane, bin_m, core_m):
@@ -124,24 +141,16 @@ def load_profile(positions, joints, radius, z_plane, bin_m, core_m):
     joints that cross the plane z = z_plane, the core last (depth to = None), and the joints' load [N].
     positions: ball index -> (x, y, z) and radius; joints: (ball1 index, ball2 index, force on ball2 (3)).
     A joint carries across the plane the z-force on its upper ball; it is binned at its contact point."""
-    bins = int(round(core_m / bin_m))
-    edges = [k * bin_m for k in range(bins + 1)] + [radius]
-    load = [0.0] * (bins + 1)
+    bins = Bins(radius, bin_m, core_m)
+    load = [0.0] * (bins.count + 1)
     for i, j, f in joints:
-        (xi, yi, zi, ri), (xj, yj, zj, rj) = positions[i], positions[j]
+        zi, zj = positions[i][2], positions[j][2]
         if not (min(zi, zj) < z_plane <= max(zi, zj)):
             continue
-        d = math.dist((xi, yi, zi), (xj, yj, zj))
-        t = (ri + 0.5 * (d - ri - rj)) / d
-        depth = radius - math.hypot(xi + t * (xj - xi), yi + t * (yj - yi))
-        load[min(max(int(depth / bin_m), 0), bins)] += f[2] if zj > zi else -f[2]
+        cx, cy, _ = contact_point(positions[i], positions[j])
+        load[bins.of(cx, cy)] += f[2] if zj > zi else -f[2]
     total = sum(load)
-    rows = []
-    for k in range(bins + 1):
-        outer, inner = radius - edges[k], radius - edges[k + 1]
-        rows.append((edges[k], edges[k + 1] if k < bins else None, (outer * outer - inner * inner) / (radius * radius),
-                     load[k] / total if total else 0.0))
-    return rows, total
+    return [(lo, hi, share, load[k] / total if total else 0.0) for k, lo, hi, share in bins.rows()], total
 
 
 def loaded_cylinder(size, seed, stress_pa):
@@ -189,8 +198,7 @@ def main():
         print("| depth below the side | share of the cross-section | share of the joints' axial load | mean stress / the cylinder's |")
         print("|---|---|---|---|")
         for lo, hi, area, share in rows:
-            where = "%.2f–%.2f mm" % (lo * 1e3, hi * 1e3) if hi is not None else "core (> %.2f mm)" % (lo * 1e3)
-            print("| %s | %.4f | %.4f | %.3f |" % (where, area, share, share / area))
+            print("| %s | %.4f | %.4f | %.3f |" % (label(lo, hi), area, share, share / area))
         return
     if not a.runs:
         sys.exit("wall_layer.py: name a run directory, or --load")
@@ -200,16 +208,15 @@ def main():
         except (OSError, KeyError, ValueError) as e:
             sys.exit("wall_layer.py: %s: %s" % (run, e))
         rows, radius, height = profile(balls, pairs, a.bin * 1e-3, a.core * 1e-3, a.end * 1e-3)
-        if rows[-1][2] == 0:
+        if rows[-1][3] == 0:
             sys.exit("wall_layer.py: %s: no ball deeper than %g mm below the side" % (run, a.core))
         print("%s: radius %.2f mm, slice %.1f mm high\n" % (run, radius * 1e3, height * 1e3))
         print("| depth below the side | balls | joints per ball | solid fraction | joints per volume / the core's |")
         print("|---|---|---|---|---|")
-        core = rows[-1][5]
-        for lo, hi, n, per_ball, solid, density in rows:
-            where = "%.2f–%.2f mm" % (lo * 1e3, hi * 1e3) if hi is not None else "core (> %.2f mm)" % (lo * 1e3)
-            print("| %s | %d | %.2f | %.3f | %.3f |" % (where, n, per_ball, solid, density / core))
-        layer, short = deficit(rows, radius)
+        core = rows[-1][6]
+        for lo, hi, share, n, per_ball, solid, density in rows:
+            print("| %s | %d | %.2f | %.3f | %.3f |" % (label(lo, hi), n, per_ball, solid, density / core))
+        layer, short = deficit(rows)
         print("\nlayer within %.1f mm of the side: %.1f %% of the cross-section; bonded cross-section %.1f %% "
               "below a core-packed one\n" % (a.core, 100.0 * layer, 100.0 * short))
 

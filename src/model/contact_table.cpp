@@ -136,8 +136,8 @@ void WallContacts::rebuild(const std::vector<WallPair>& new_pairs, const std::ve
 }
 
 void Adjacency::build(const BallContacts& c, std::size_t ball_count) {
-    build(c.ball1, c.ball2, ball_count);
-    firsts = {};  // the contacts' gather takes the side from the entries; no split kept
+    fill_pairs(c.ball1, c.ball2, ball_count, nullptr);
+    firsts = {};  // the contacts' gather takes the side from the entries
 }
 
 void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& added, std::size_t ball_count) {
@@ -186,6 +186,17 @@ void Adjacency::insert(const BallContacts& c, const std::vector<std::uint32_t>& 
 
 void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
                       std::size_t ball_count, const std::uint8_t* keep) {
+    fill_pairs(first, second, ball_count, keep);
+    firsts.resize(ball_count);
+    for (std::size_t i = 0; i < ball_count; ++i) {
+        std::uint32_t e = offsets[i];
+        while (e < offsets[i + 1] && (entries[e] & 1u)) ++e;
+        firsts[i] = e;
+    }
+}
+
+void Adjacency::fill_pairs(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
+                           std::size_t ball_count, const std::uint8_t* keep) {
     offsets.assign(ball_count + 1, 0);
     for (std::size_t k = 0; k < first.size(); ++k) {
         if (keep != nullptr && !keep[k]) continue;
@@ -202,12 +213,6 @@ void Adjacency::build(const std::vector<std::uint32_t>& first, const std::vector
         const auto idx = static_cast<std::uint32_t>(k);
         entries[fill[first[k]]++] = idx << 1;
         entries[fill[second[k]]++] = (idx << 1) | 1u;
-    }
-    firsts.resize(ball_count);
-    for (std::size_t i = 0; i < ball_count; ++i) {
-        std::uint32_t e = offsets[i];
-        while (e < offsets[i + 1] && (entries[e] & 1u)) ++e;
-        firsts[i] = e;
     }
 }
 

@@ -71,10 +71,15 @@ struct Adjacency {
     void insert(const BallContacts& contacts, const std::vector<std::uint32_t>& added, std::size_t ball_count);
     /// Builds it for wall contacts: entries are plain wall-contact indices in wall order.
     void build(const WallContacts& contacts, std::size_t ball_count);
-    /// Builds it for pairs given as two index arrays sorted by the ordered id pair (flat joints); with
-    /// `keep`, only the pairs k with keep[k] != 0 (the active joints).
+    /// Builds it for pairs given as two index arrays sorted by the ordered id pair (flat joints, parallel
+    /// bonds), with `firsts`; with `keep`, only the pairs k with keep[k] != 0 (the active joints).
     void build(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
                std::size_t ball_count, const std::uint8_t* keep = nullptr);
+
+private:
+    // offsets and entries of pairs given as two index arrays (both pair builds).
+    void fill_pairs(const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& second,
+                    std::size_t ball_count, const std::uint8_t* keep);
 };
 
 }  // namespace crushlab
