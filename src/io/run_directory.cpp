@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -55,19 +56,40 @@ void make_run_directory(const std::string& path) {
 }
 
 RunDirectoryLock::RunDirectoryLock(const std::string& path) : path_(path) {
-    created_ = !std::filesystem::exists(path);
-    make_run_directory(path);
-    fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) throw std::runtime_error("cannot open run directory " + path);
-    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
-    std::fprintf(stderr, "%s: another crushlab process is using it; waiting for it to finish\n", path.c_str());
-    if (::flock(fd_, LOCK_EX) != 0) throw std::runtime_error("cannot lock run directory " + path);
+    bool said = false;
+    for (;;) {
+        created_ = !std::filesystem::exists(path);
+        make_run_directory(path);
+        fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (fd_ < 0) throw std::runtime_error("cannot open run directory " + path);
+        if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+            if (!said)
+                std::fprintf(stderr, "%s: another crushlab process is using it; waiting for it to finish\n", path.c_str());
+            said = true;
+            if (::flock(fd_, LOCK_EX) != 0) {
+                ::close(fd_);
+                fd_ = -1;
+                throw std::runtime_error("cannot lock run directory " + path);
+            }
+        }
+        // The process this one waited for may have removed the directory it had made and left empty (a
+        // refused start): the lock then holds a directory no longer at `path`. Lock the one there now.
+        struct stat held {}, there {};
+        if (::fstat(fd_, &held) == 0 && ::stat(path.c_str(), &there) == 0 && held.st_dev == there.st_dev &&
+            held.st_ino == there.st_ino)
+            return;
+        ::close(fd_);
+        fd_ = -1;
+    }
 }
 
 RunDirectoryLock::~RunDirectoryLock() {
-    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+    // A directory this lock made and that is still empty goes, while the lock is still held: a process
+    // waiting on it then finds it gone (and makes its own) instead of starting in a directory removed
+    // under it.
     std::error_code ec;
     if (created_ && std::filesystem::is_empty(path_, ec)) std::filesystem::remove(path_, ec);  // a refused start leaves nothing
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
 }
 
 bool prepare_run_directory(const std::string& path, ExistingRun policy) {

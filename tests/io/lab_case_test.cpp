@@ -3,7 +3,11 @@
 #include <unistd.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <optional>
+#include <thread>
 
 #include "core/error.hpp"
 #include "io/lab_case.hpp"
@@ -167,6 +171,30 @@ TEST(RunDirectory, RefusesReplacesAndResumes) {
     write_file_atomic((other / "thesis.tex").string(), "x\n");
     EXPECT_THROW(prepare_run_directory(other.string(), ExistingRun::Replace), InputError);
     EXPECT_TRUE(fs::exists(other / "thesis.tex"));
+    fs::remove_all(dir);
+}
+
+TEST(RunDirectory, AWaitingLockHoldsTheDirectoryThatIsThereOnceTheFirstHolderGoes) {
+    // The first holder made the directory and leaves it empty, so it removes it as it goes; the second,
+    // waiting meanwhile, must then hold a directory that exists at the path, not the one removed.
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("crushlab_run_lock_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    std::optional<RunDirectoryLock> first(std::in_place, dir.string());
+    std::atomic<bool> locked{false}, release{false};
+    std::thread second([&] {
+        RunDirectoryLock lock(dir.string());
+        locked = true;
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the second is waiting on the lock
+    EXPECT_FALSE(locked);
+    first.reset();
+    while (!locked) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    EXPECT_TRUE(fs::is_directory(dir));
+    release = true;
+    second.join();
+    EXPECT_FALSE(fs::exists(dir));  // the second made it again, left it empty, and removed it in turn
     fs::remove_all(dir);
 }
 
